@@ -1,0 +1,174 @@
+"""The `mhc` command. Sub-groups of the layers above (fsm, plan) load lazily, so that the core
+never imports them and `mhc data check` stays fast."""
+from __future__ import annotations
+
+import importlib
+import json
+import sys
+from pathlib import Path
+
+import click
+import numpy as np
+
+from mhc_core import paths
+
+
+class LazyGroup(click.Group):
+    lazy = {"fsm": "fsm.cli:fsm", "plan": "planning.cli:plan"}
+
+    def list_commands(self, ctx):
+        return sorted(set(super().list_commands(ctx)) | set(self.lazy))
+
+    def get_command(self, ctx, name):
+        if name in self.lazy:
+            module, attr = self.lazy[name].split(":")
+            try:
+                return getattr(importlib.import_module(module), attr)
+            except (ImportError, AttributeError) as exc:
+                message = f"`mhc {name}` is not available: {exc}"
+
+                def unavailable():
+                    raise click.ClickException(message)
+                return click.Command(name, callback=unavailable, help=f"(unavailable: {exc})")
+        return super().get_command(ctx, name)
+
+
+@click.group(cls=LazyGroup)
+def main():
+    """Masked Humanoid Controller: data, simulation, training, evaluation, FSMs and planning."""
+
+
+def _emit(result: dict, as_json: bool, lines: list[str]) -> None:
+    click.echo(json.dumps(result, indent=2) if as_json else "\n".join(lines))
+
+
+# ---------------------------------------------------------------------------------------- data
+@main.group()
+def data():
+    """The motion data directory."""
+
+
+@data.command("check")
+@click.option("--json", "as_json", is_flag=True, help="machine-readable output")
+def data_check(as_json):
+    """List the clips, frames, fps and character file found in the data directory."""
+    from mhc_core.motion.clip import ClipFormatError, load_clip
+
+    result = {"data_dir": str(paths.data_dir()), "dataset": paths.DATASET_NAME, "ok": False, "missing": [], "errors": []}
+    try:
+        files = paths.clip_files()
+    except paths.DataMissingError as exc:
+        result["missing"].append(str(exc))
+        _emit(result, as_json, [f"MISSING: {exc}"])
+        sys.exit(1)
+    clips, frames, fps = [], 0, set()
+    for f in files:
+        try:
+            c = load_clip(f)
+        except ClipFormatError as exc:
+            result["errors"].append(str(exc))
+            continue
+        clips.append({"name": c.name, "frames": c.n_frames, "fps": round(c.fps, 4)})
+        frames += c.n_frames
+        fps.add(round(c.fps, 2))
+    try:
+        result["character"] = str(paths.character_file())
+    except paths.DataMissingError as exc:
+        result["missing"].append(str(exc))
+        result["character"] = None
+    result.update(clips=len(clips), frames=frames, fps=sorted(fps), clip_list=clips,
+                  ok=not result["missing"] and not result["errors"])
+    lines = [f"data dir:  {result['data_dir']}", f"clips:     {len(clips)}", f"frames:    {frames}",
+             f"fps:       {sorted(fps)}", f"character: {result['character']}"]
+    lines += [f"ERROR: {e}" for e in result["errors"]] + [f"MISSING: {m}" for m in result["missing"]]
+    _emit(result, as_json, lines)
+    sys.exit(0 if result["ok"] else 1)
+
+
+# -------------------------------------------------------------------------------------- motion
+@main.group()
+def motion():
+    """Kinematic motion: conversion checks and previews."""
+
+
+@motion.command("fk-check")
+@click.option("--json", "as_json", is_flag=True)
+def fk_check(as_json):
+    """Worst MuJoCo-FK vs clip-FK body position error over every frame of every clip."""
+    from mhc_core.motion.fk_check import fk_check_all
+
+    rows = fk_check_all()
+    worst = max(rows, key=lambda r: r["max_error_mm"])
+    result = {"clips": len(rows), "frames": sum(r["frames"] for r in rows), "max_error_mm": worst["max_error_mm"],
+              "worst_clip": worst["clip"], "per_clip": rows}
+    _emit(result, as_json, [f"{len(rows)} clips, {result['frames']} frames: max error {worst['max_error_mm']:.2e} mm ({worst['clip']})"])
+
+
+@motion.command("render")
+@click.argument("clip")
+@click.option("--out", type=click.Path(dir_okay=False), required=True)
+@click.option("--seconds", type=float, default=None, help="render only the first S seconds")
+def motion_render(clip, out, seconds):
+    """Kinematic playback of CLIP to an mp4, labelled as a preview (no physics)."""
+    from mhc_core.motion.library import UnknownClipError, load_library
+    from mhc_core.render import render_video
+    from mhc_core.sim.character import build_model
+
+    lib = load_library()
+    try:
+        feats = lib.features[lib.index(clip)]
+    except UnknownClipError as exc:
+        raise click.ClickException(str(exc))
+    qpos = feats.qpos if seconds is None else feats.qpos[: int(seconds * lib.fps)]
+    name = lib.names[lib.index(clip)]
+    path = render_video(build_model(), qpos, out,
+                        caption=lambda t: f"PREVIEW: kinematic playback, no physics\n{name}  t={t / lib.fps:.2f}s")
+    click.echo(f"wrote {path}")
+
+
+@motion.command("joint-ranges")
+@click.option("--write", is_flag=True, help="rewrite mhc_core/resources/joint_ranges.yaml")
+def joint_ranges(write):
+    """Hinge ranges that cover every clip frame (where the MJCF's own are exceeded)."""
+    import yaml
+
+    from mhc_core.motion.library import load_library
+    from mhc_core.sim.character import CONFIG_DIR
+
+    ranges = load_library().required_joint_ranges_deg()
+    text = ("# Hinge ranges (degrees) widened to cover every clip frame + 5 degrees, where the MJCF's are exceeded.\n"
+            "# Regenerate with `mhc motion joint-ranges --write`.\n"
+            + yaml.safe_dump({"ranges_deg": ranges}, default_flow_style=None, sort_keys=False))
+    if write:
+        (CONFIG_DIR / "joint_ranges.yaml").write_text(text)
+    click.echo(text)
+
+
+if __name__ == "__main__":
+    main()
+
+
+# --------------------------------------------------------------------------------------- train
+@main.command()
+@click.option("--config", "config_path", type=click.Path(dir_okay=False), help="YAML training config")
+@click.option("--out", type=click.Path(file_okay=False), default=None, help="run directory (default runs/<name>)")
+@click.option("--resume", is_flag=True, help="continue from <out>/resume.pt where it stopped")
+@click.option("--smoke", is_flag=True, help="the tiny configuration (configs/smoke.yaml): under a minute")
+def train(config_path, out, resume, smoke):
+    """Train the MHC with PPO; checkpoints, CSV learning curve and TensorBoard logs in the run directory."""
+    from mhc_core import config as config_io
+    from mhc_core.training.config import TrainConfig
+    from mhc_core.training.runner import Trainer
+
+    if smoke:
+        config_path = config_path or str(paths.REPO_ROOT / "configs" / "smoke.yaml")
+    if not config_path:
+        raise click.UsageError("give --config FILE (or --smoke)")
+    try:
+        cfg = config_io.load(TrainConfig, config_path)
+    except config_io.ConfigError as exc:
+        raise click.ClickException(str(exc))
+    run_dir = Path(out or paths.REPO_ROOT / "runs" / cfg.run.name)
+    trainer = Trainer(cfg, run_dir, resume=resume)
+    trainer.train()
+    click.echo(f"run directory: {run_dir}")

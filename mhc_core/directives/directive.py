@@ -1,0 +1,159 @@
+"""The directive type: a motion in the four channels plus a boolean mask over its dimensions."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from mhc_core import rotations as R
+from mhc_core.directives.layout import LAYOUT
+from mhc_core.motion.features import MotionFeatures
+
+
+class DirectiveError(ValueError):
+    """A directive of the wrong shape or with bad values; the message names the field."""
+
+
+@dataclass(frozen=True)
+class Directive:
+    values: np.ndarray  # (L, D) float32, world frame; masked entries are zero
+    mask: np.ndarray  # (D,) bool, constant over the directive
+    fps: float = 30.0
+    label: str = ""
+    qpos: np.ndarray | None = field(default=None, repr=False)  # (L, 38) when made from a full motion
+    qvel: np.ndarray | None = field(default=None, repr=False)  # (L, 37) likewise
+
+    def __post_init__(self):
+        values = np.asarray(self.values)
+        mask = np.asarray(self.mask)
+        where = f"directive '{self.label}'" if self.label else "directive"
+        if values.ndim != 2 or values.shape[1] != LAYOUT.size:
+            raise DirectiveError(f"{where}: values must have shape (L, {LAYOUT.size}), got {values.shape}")
+        if len(values) < 1:
+            raise DirectiveError(f"{where}: values must have at least one step")
+        if mask.shape != (LAYOUT.size,):
+            raise DirectiveError(f"{where}: mask must have shape ({LAYOUT.size},), got {mask.shape}")
+        if mask.dtype != bool:
+            raise DirectiveError(f"{where}: mask must be boolean, got dtype {mask.dtype}")
+        bad = ~np.isfinite(values) & mask[None, :]
+        if bad.any():
+            step, dim = np.argwhere(bad)[0]
+            raise DirectiveError(f"{where}: NaN or infinite value at step {step}, field {LAYOUT.describe(int(dim))} "
+                                 f"({int(bad.sum())} bad entries)")
+        if not (self.fps > 0):
+            raise DirectiveError(f"{where}: fps must be positive, got {self.fps}")
+        if self.qpos is not None and np.shape(self.qpos) != (len(values), 38):
+            raise DirectiveError(f"{where}: qpos must have shape ({len(values)}, 38), got {np.shape(self.qpos)}")
+        if (self.qvel is None) != (self.qpos is None) or (self.qvel is not None and np.shape(self.qvel) != (len(values), 37)):
+            raise DirectiveError(f"{where}: qvel must accompany qpos with shape ({len(values)}, 37), got {np.shape(self.qvel)}")
+        clean = np.where(mask[None, :], values, 0.0).astype(np.float32)
+        object.__setattr__(self, "values", clean)
+        object.__setattr__(self, "mask", mask.copy())
+
+    @property
+    def length(self) -> int:
+        return len(self.values)
+
+    @property
+    def duration(self) -> float:
+        return self.length / self.fps
+
+    def field(self, name: str) -> np.ndarray:
+        return self.values[:, LAYOUT.slices[name]]
+
+    def has(self, name: str) -> bool:
+        return bool(self.mask[LAYOUT.slices[name]].all())
+
+    def with_mask(self, mask: np.ndarray, label: str | None = None) -> "Directive":
+        mask = np.asarray(mask)
+        if mask.shape != self.mask.shape:
+            raise DirectiveError(f"mask must have shape {self.mask.shape}, got {mask.shape}")
+        return Directive(self.values, self.mask & mask, self.fps, self.label if label is None else label, self.qpos, self.qvel)
+
+    def slice(self, start: int, stop: int) -> "Directive":
+        q = None if self.qpos is None else self.qpos[start:stop]
+        v = None if self.qvel is None else self.qvel[start:stop]
+        return Directive(self.values[start:stop], self.mask, self.fps, self.label, q, v)
+
+
+def values_from_features(f: MotionFeatures) -> np.ndarray:
+    T = f.n_frames
+    parts = {
+        "root_xy": f.root_pos[:, :2],
+        "root_z": f.root_pos[:, 2:3],
+        "root_rot": R.quat_to_6d(f.root_rot),
+        "root_linvel": f.root_linvel,
+        "root_angvel": f.root_angvel,
+        "joint_rot": f.joint_rot6d.reshape(T, -1),
+        "dof": f.dof,
+        "dof_vel": f.dof_vel,
+        "local_pos": f.local_pos.reshape(T, -1),
+        "global_pos": f.body_pos.reshape(T, -1),
+    }
+    out = np.zeros((T, LAYOUT.size), dtype=np.float32)
+    for name, sl in LAYOUT.slices.items():
+        out[:, sl] = parts[name]
+    return out
+
+
+_WORLD_VECTORS = ("root_linvel", "root_angvel")
+
+
+def transform_values(values: np.ndarray, yaw: float, pivot_xy, translation_xy) -> np.ndarray:
+    """Rotate world-frame directive values about the vertical through pivot, then translate.
+    Local channels (joint rotations, hinge angles, q^l) are invariant and left untouched."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    rot2 = np.array([[c, -s], [s, c]], dtype=np.float32)
+    out = values.copy()
+    T = len(values)
+    sl = LAYOUT.slices
+    piv = np.asarray(pivot_xy, np.float32)
+    tr = np.asarray(translation_xy, np.float32)
+    out[:, sl["root_xy"]] = (values[:, sl["root_xy"]] - piv) @ rot2.T + piv + tr
+    for name in _WORLD_VECTORS:
+        out[:, sl[name]][:, :2] = values[:, sl[name]][:, :2] @ rot2.T
+    r6 = values[:, sl["root_rot"]].reshape(T, 2, 3)
+    out[:, sl["root_rot"]] = np.concatenate([r6[..., :2] @ rot2.T, r6[..., 2:]], -1).reshape(T, 6)
+    g = values[:, sl["global_pos"]].reshape(T, -1, 3)
+    g_xy = (g[..., :2] - piv) @ rot2.T + piv + tr
+    out[:, sl["global_pos"]] = np.concatenate([g_xy, g[..., 2:]], -1).reshape(T, -1)
+    return out
+
+
+def transform_qvel(qvel: np.ndarray, yaw: float) -> np.ndarray:
+    """Only the world-frame root velocity turns; the free joint's angular velocity is body-frame."""
+    out = qvel.copy()
+    c, s = np.cos(yaw), np.sin(yaw)
+    out[:, 0], out[:, 1] = c * qvel[:, 0] - s * qvel[:, 1], s * qvel[:, 0] + c * qvel[:, 1]
+    return out
+
+
+def transform_qpos(qpos: np.ndarray, yaw: float, pivot_xy, translation_xy) -> np.ndarray:
+    """The same in-plane transform for MuJoCo qpos rows (root position and wxyz orientation)."""
+    out = qpos.copy()
+    c, s = np.cos(yaw), np.sin(yaw)
+    rot2 = np.array([[c, -s], [s, c]])
+    out[:, :2] = (qpos[:, :2] - pivot_xy) @ rot2.T + np.asarray(pivot_xy) + np.asarray(translation_xy)
+    q = R.from_wxyz(qpos[:, 3:7])
+    out[:, 3:7] = R.to_wxyz(R.quat_mul(R.yaw_quat(np.full(len(q), yaw)), q))
+    return out
+
+
+def from_features(f: MotionFeatures, mask: np.ndarray | None = None, label: str = "") -> Directive:
+    full = LAYOUT.channel_mask("root", "theta", "local", "global")
+    return Directive(values_from_features(f), full if mask is None else np.asarray(mask), f.fps, label, f.qpos, f.qvel)
+
+
+def concatenate(parts: list[Directive], label: str = "") -> Directive:
+    if not parts:
+        raise DirectiveError("cannot concatenate an empty list of directives")
+    masks = {p.mask.tobytes() for p in parts}
+    if len(masks) != 1:
+        raise DirectiveError("directives to concatenate must share one mask")
+    fps = {p.fps for p in parts}
+    if len(fps) != 1:
+        raise DirectiveError(f"directives to concatenate must share one frame rate, got {sorted(fps)}")
+    full = all(p.qpos is not None for p in parts)
+    qpos = np.concatenate([p.qpos for p in parts]) if full else None
+    qvel = np.concatenate([p.qvel for p in parts]) if full else None
+    return Directive(np.concatenate([p.values for p in parts]), parts[0].mask, parts[0].fps, label, qpos, qvel)

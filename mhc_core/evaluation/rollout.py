@@ -1,0 +1,47 @@
+"""Deterministic batched rollouts of a policy on given directives, recording what metrics need."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from mhc_core.directives.directive import Directive
+from mhc_core.sim.env import MHCEnv
+
+
+@dataclass
+class Recording:
+    body_pos: np.ndarray  # (T+1, N, 17, 3), index 0 = start
+    root_vel: np.ndarray  # (T+1, N, 3)
+    qpos: np.ndarray  # (T+1, N, 38)
+    fallen: np.ndarray  # (T+1, N) bool
+
+
+def policy_actions(model, obs: np.ndarray) -> np.ndarray:
+    with torch.no_grad():
+        return model.act_mean(torch.from_numpy(obs)).numpy()
+
+
+def run_directives(env: MHCEnv, model, directives: list[Directive], steps: int,
+                   init: list[tuple[np.ndarray, np.ndarray]] | None = None) -> Recording:
+    """Each humanoid i follows directives[i] from its first frame (or from init[i])."""
+    n = len(directives)
+    assert n == env.n and not env.cfg.auto_reset
+    for i, d in enumerate(directives):
+        env.set_directive(i, d)
+    q0 = np.stack([init[i][0] if init else d.qpos[0] for i, d in enumerate(directives)])
+    v0 = np.stack([init[i][1] if init else d.qvel[0] for i, d in enumerate(directives)])
+    env.place(np.arange(n), q0, v0)
+    rec = [_snapshot(env)]
+    obs = env.observe()
+    for _ in range(steps):
+        out = env.step(policy_actions(model, obs))
+        obs = out.obs
+        rec.append(_snapshot(env))
+    return Recording(*(np.stack([r[k] for r in rec]) for k in range(4)))
+
+
+def _snapshot(env: MHCEnv):
+    s = env.state
+    return s.body_pos.copy(), s.qvel[:, :3].copy(), s.qpos.copy(), env.is_fallen(s)

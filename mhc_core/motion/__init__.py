@@ -1,0 +1,1 @@
+"""Motion data: clips -> kinematics -> the paper's channels -> the motion library."""

@@ -1,0 +1,1 @@
+"""The physics: the MuJoCo character, PD control, the batched environment."""

@@ -1,0 +1,214 @@
+"""The batched MHC environment: N humanoids at 30 Hz following per-humanoid masked directives.
+
+A small vec-env protocol (reset / step -> StepOutput), used by training, evaluation and the
+executor alike. Episodes follow the paper's section 4.1 unless the caller sets directives itself.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from mhc_core.directives.directive import Directive
+from mhc_core.directives.episodes import ClipDirectives, DirectiveBank, EpisodeConfig
+from mhc_core.directives.layout import LAYOUT
+from mhc_core.motion.library import MotionLibrary, load_library
+from mhc_core.sim.actions import ActionConfig, ActionMap
+from mhc_core.sim.character import PhysicsConfig, build_model
+from mhc_core.sim.fallen import FallenPool
+from mhc_core.sim.observations import PROPRIO_SIZE, directive_relative, proprioception
+from mhc_core.sim.physics import BatchedPhysics, BodyState
+from mhc_core.sim.rewards import RewardConfig, energy_cost, tracking_reward
+from mhc_core.skeleton import BODY_INDEX, BODY_NAMES
+
+# Bodies allowed on the ground: feet, and the props' frames (the sword's is at its tip).
+GROUND_OK = ("right_foot", "left_foot", "sword", "shield")
+PELVIS_FALLEN = 0.35  # m: lying or sitting; the data's deepest crouch keeps the pelvis near 0.5
+FALL_HEIGHT = {name: (0.3 if name == "head" else 0.15) for name in BODY_NAMES if name not in GROUND_OK}
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    n_envs: int = 128
+    physics: PhysicsConfig = PhysicsConfig()
+    episode: EpisodeConfig = EpisodeConfig()
+    actions: ActionConfig = ActionConfig()
+    rewards: RewardConfig = RewardConfig()
+    window: tuple[int, ...] = (1, 2, 4, 8, 15)  # future directive steps the policy sees
+    bank_size: int = 512  # pre-sampled unmasked episode directives
+    bank_refresh: float = 1 / 16  # chance that a reset also renews one bank entry
+    fallen_init_prob: float = 0.1
+    getup_grace_steps: int = 90  # after a fallen start, falls do not terminate for this long
+    max_fallen_steps: int = 10  # consecutive fallen steps before termination
+    terminate_on_fall: bool = True
+    auto_reset: bool = True
+    clips: tuple[str, ...] | None = None  # subset of the library; None = all 87
+    nthread: int = 2
+    seed: int = 0
+
+    @property
+    def obs_size(self) -> int:
+        return PROPRIO_SIZE + LAYOUT.size * (len(self.window) + 1)
+
+
+@dataclass
+class StepOutput:
+    obs: np.ndarray  # (N, obs_size) float32, after auto-reset for finished envs
+    reward: np.ndarray  # (N,)
+    terminated: np.ndarray  # (N,) bool: fell or blew up (no bootstrap)
+    truncated: np.ndarray  # (N,) bool: directive ended (bootstrap from final_obs)
+    final_obs: np.ndarray  # (N, obs_size): the last observation before an auto-reset
+    info: dict = field(default_factory=dict)
+
+
+class MHCEnv:
+    def __init__(self, cfg: EnvConfig = EnvConfig(), library: MotionLibrary | None = None):
+        self.cfg = cfg
+        self.n = cfg.n_envs
+        self.model = build_model(cfg.physics)
+        self.lib = library or load_library(cfg.clips)
+        self.clip_directives = ClipDirectives(self.lib)
+        self.rng = np.random.default_rng(cfg.seed)
+        self.bank = DirectiveBank(self.clip_directives, cfg.episode, self.rng, cfg.bank_size)
+        self.physics = BatchedPhysics(self.model, self.n, cfg.physics, cfg.nthread)
+        self.action_map = ActionMap(self.model, cfg.actions)
+        self.fallen_pool = FallenPool.get(self.model, cfg.physics) if cfg.fallen_init_prob > 0 else None
+        self.max_len = cfg.episode.length
+        pad = self.max_len + max(cfg.window) + 1
+        self.values = np.zeros((self.n, pad, LAYOUT.size), np.float32)
+        self.mask = np.zeros((self.n, LAYOUT.size), bool)
+        self.length = np.full(self.n, self.max_len)
+        self.t = np.zeros(self.n, np.int64)
+        self.fallen_steps = np.zeros(self.n, np.int64)
+        self.grace = np.zeros(self.n, np.int64)
+        self.prev_actions = np.zeros((self.n, self.model.nu), np.float32)
+        self.labels = [""] * self.n
+        self.episode_return = np.zeros(self.n)
+        self.blowups = 0
+        self._fall_ids = np.array([BODY_INDEX[b] for b in FALL_HEIGHT])
+        self._fall_h = np.array(list(FALL_HEIGHT.values()))
+        self.state: BodyState | None = None
+
+    def close(self) -> None:
+        self.physics.close()
+
+    # -- resumable state -------------------------------------------------------------------
+    _ARRAYS = ("values", "mask", "length", "t", "fallen_steps", "grace", "prev_actions", "episode_return")
+
+    def get_state(self) -> dict:
+        """Everything needed to continue bit-for-bit (the bank is stored as its seeds)."""
+        st = {k: getattr(self, k).copy() for k in self._ARRAYS}
+        st.update(physics=self.physics.state.copy(), sensors=self.physics._sensors.copy(), labels=list(self.labels),
+                  blowups=self.blowups, rng=self.rng.bit_generator.state, bank_seeds=list(self.bank.seeds))
+        return st
+
+    def set_state(self, st: dict) -> None:
+        for k in self._ARRAYS:
+            getattr(self, k)[...] = st[k]
+        self.physics.state[...] = st["physics"]
+        self.physics._sensors[...] = st["sensors"]
+        self.labels, self.blowups = list(st["labels"]), int(st["blowups"])
+        self.rng.bit_generator.state = st["rng"]
+        self.bank.restore(st["bank_seeds"])
+        self.state = self.physics.read()
+
+    # -- directives ------------------------------------------------------------------------
+    def set_directive(self, i: int, d: Directive) -> None:
+        """Give humanoid i a new directive, starting at its first step (does not move the humanoid)."""
+        L = min(d.length, self.max_len)
+        self.values[i, :L] = d.values[:L]
+        self.values[i, L:] = d.values[L - 1]  # hold the last step: the window looks past the end
+        self.mask[i] = d.mask
+        self.length[i] = L
+        self.t[i] = 0
+        self.labels[i] = d.label
+
+    # -- reset -----------------------------------------------------------------------------
+    def reset(self) -> np.ndarray:
+        self._reset_ids(np.arange(self.n))
+        self.state = self.physics.read()
+        return self.observe()
+
+    def _reset_ids(self, ids: np.ndarray) -> None:
+        qpos = np.zeros((len(ids), self.model.nq))
+        qvel = np.zeros((len(ids), self.model.nv))
+        self.bank.refresh(int(self.rng.binomial(len(ids), self.cfg.bank_refresh)))
+        for k, i in enumerate(ids):
+            d = self.bank.draw(self.rng, self.cfg.episode)
+            self.set_directive(i, d)
+            qpos[k], qvel[k] = d.qpos[0], d.qvel[0]
+            self.grace[i] = 0
+            if self.fallen_pool is not None and self.rng.random() < self.cfg.fallen_init_prob:
+                qpos[k], qvel[k] = self.fallen_pool.sample(self.rng, d.qpos[0, :2])
+                self.grace[i] = self.cfg.getup_grace_steps
+        self.physics.set_state(ids, qpos, qvel)
+        self.fallen_steps[ids] = 0
+        self.prev_actions[ids] = 0
+        self.episode_return[ids] = 0
+
+    def place(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray) -> None:
+        """Put humanoids in given states (the executor's reset)."""
+        self.physics.set_state(np.asarray(ids), qpos, qvel)
+        self.fallen_steps[ids] = 0
+        self.prev_actions[ids] = 0
+        self.state = self.physics.read()
+
+    # -- observation -----------------------------------------------------------------------
+    def observe(self) -> np.ndarray:
+        s = self.state
+        idx = self.t[:, None] + np.asarray(self.cfg.window)[None, :]
+        rows = self.values[np.arange(self.n)[:, None], idx]
+        window = directive_relative(rows, self.mask, s.body_pos[:, 0], s.body_rot[:, 0])
+        return np.concatenate([proprioception(s), window.reshape(self.n, -1), self.mask.astype(np.float32)], axis=1)
+
+    def reference(self, offset: int = 0) -> np.ndarray:
+        """Directive rows at each humanoid's t + offset, (N, D) world frame."""
+        return self.values[np.arange(self.n), self.t + offset]
+
+    def is_fallen(self, s: BodyState) -> np.ndarray:
+        low_body = (s.body_pos[:, self._fall_ids, 2] < self._fall_h).any(axis=1)
+        return low_body | (s.body_pos[:, 0, 2] < PELVIS_FALLEN)
+
+    # -- step ------------------------------------------------------------------------------
+    def step(self, actions: np.ndarray) -> StepOutput:
+        actions = np.clip(np.asarray(actions, np.float32), -1.0, 1.0)
+        ref_next = self.reference(1)
+        ctrl = self.action_map.targets(actions, ref_next, self.mask)
+        blown = self.physics.step(ctrl)
+        if blown.any():  # detect, reset, report: the state is unusable, the episode ends as a failure
+            self.blowups += int(blown.sum())
+            bad = np.flatnonzero(blown)
+            self.physics.set_state(bad, np.tile(self.model.qpos0, (len(bad), 1)), np.zeros((len(bad), self.model.nv)))
+        self.t += 1
+        s = self.physics.read()
+        self.state = s
+        track, terms = tracking_reward(s, ref_next, self.mask)
+        energy = energy_cost(actions, self.prev_actions, s.actuator_force, self.cfg.rewards)
+        reward = self.cfg.rewards.w_track * track - energy
+        reward[blown] = 0.0
+        self.prev_actions = actions
+
+        fallen = self.is_fallen(s)
+        ref_low = ref_next[:, LAYOUT.slices["root_z"]][:, 0] < 0.5  # the directive itself lies down
+        self.fallen_steps = np.where(fallen & ~ref_low, self.fallen_steps + 1, 0)
+        self.grace = np.maximum(self.grace - 1, 0)
+        terminated = blown.copy()
+        if self.cfg.terminate_on_fall:
+            terminated |= (self.fallen_steps > self.cfg.max_fallen_steps) & (self.grace == 0)
+        truncated = (self.t >= self.length) & ~terminated
+        self.episode_return += reward
+
+        obs = self.observe()
+        final_obs = obs
+        info = {"track": track, "terms": terms, "energy": energy, "fallen": fallen, "blowups": self.blowups}
+        done = terminated | truncated
+        if self.cfg.auto_reset and done.any():
+            ids = np.flatnonzero(done)
+            info["episode_return"] = self.episode_return[ids].copy()
+            info["episode_length"] = self.t[ids].copy()
+            info["episode_terminated"] = terminated[ids].copy()
+            final_obs = obs.copy()
+            self._reset_ids(ids)
+            self.state = self.physics.read()
+            obs = self.observe()
+        return StepOutput(obs, reward.astype(np.float32), terminated, truncated, final_obs, info)

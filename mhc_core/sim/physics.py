@@ -1,0 +1,107 @@
+"""N humanoids in one (N, nstate) array, stepped by persistent `mujoco.rollout` threads.
+
+After each control step, body positions and orientations come from an exact kinematics pass
+(3 us per humanoid); body velocities and actuator forces from the frame sensors of the last
+substep (one physics substep old, which only velocities tolerate).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+from mujoco import rollout
+
+from mhc_core import rotations as R
+from mhc_core.sim.character import PhysicsConfig, SensorLayout, sensor_layout
+
+STATE_SPEC = mujoco.mjtState.mjSTATE_FULLPHYSICS
+BLOWUP_QVEL = 1e3  # rad/s or m/s: anything beyond is a diverged simulation
+
+
+@dataclass
+class BodyState:
+    """Per-humanoid kinematic readout, float64, xyzw quaternions."""
+
+    qpos: np.ndarray  # (N, 38)
+    qvel: np.ndarray  # (N, 37)
+    body_pos: np.ndarray  # (N, 17, 3)
+    body_rot: np.ndarray  # (N, 17, 4)
+    body_linvel: np.ndarray  # (N, 17, 3)
+    body_angvel: np.ndarray  # (N, 17, 3)
+    actuator_force: np.ndarray  # (N, 31)
+
+
+class BatchedPhysics:
+    def __init__(self, model: mujoco.MjModel, n: int, cfg: PhysicsConfig, nthread: int = 2):
+        self.model, self.n, self.cfg = model, n, cfg
+        self.nthread = max(1, nthread)
+        self.nstate = mujoco.mj_stateSize(model, STATE_SPEC)
+        self.layout: SensorLayout = sensor_layout()
+        self._datas = [mujoco.MjData(model) for _ in range(self.nthread)]
+        self._kin = mujoco.MjData(model)
+        self._rollout = rollout.Rollout(nthread=self.nthread) if self.nthread > 1 else None
+        self.state = np.zeros((n, self.nstate))
+        self._sensors = np.zeros((n, model.nsensordata))
+        self._qpos = slice(1, 1 + model.nq)
+        self._qvel = slice(1 + model.nq, 1 + model.nq + model.nv)
+        self.set_state(np.arange(n), np.tile(model.qpos0, (n, 1)), np.zeros((n, model.nv)))
+
+    def close(self) -> None:
+        if self._rollout is not None:
+            self._rollout.close()
+            self._rollout = None
+
+    # -- state -----------------------------------------------------------------------------
+    def set_state(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray) -> None:
+        d = self._kin
+        for k, i in enumerate(ids):
+            mujoco.mj_resetData(self.model, d)
+            d.qpos[:] = qpos[k]
+            d.qvel[:] = qvel[k]
+            d.ctrl[:] = qpos[k][7:]
+            mujoco.mj_forward(self.model, d)
+            mujoco.mj_getState(self.model, d, self.state[i], STATE_SPEC)
+            self._sensors[i] = d.sensordata
+
+    @property
+    def qpos(self) -> np.ndarray:
+        return self.state[:, self._qpos]
+
+    @property
+    def qvel(self) -> np.ndarray:
+        return self.state[:, self._qvel]
+
+    # -- stepping --------------------------------------------------------------------------
+    def step(self, ctrl: np.ndarray) -> np.ndarray:
+        """Hold PD targets `ctrl` (N, nu) for the configured substeps. Returns a bool (N,) of blow-ups."""
+        t_before = self.state[:, 0].copy()
+        ctrl = np.ascontiguousarray(np.broadcast_to(ctrl[:, None, :], (self.n, self.cfg.substeps, self.model.nu)))
+        if self._rollout is not None:
+            states, sensors = self._rollout.rollout(self.model, self._datas, self.state, ctrl, nstep=self.cfg.substeps)
+        else:
+            states, sensors = rollout.rollout(self.model, self._datas[0], self.state, ctrl, nstep=self.cfg.substeps)
+        self.state = states[:, -1].copy()
+        self._sensors = sensors[:, -1].copy()
+        bad = ~np.isfinite(self.state).all(axis=1) | (np.abs(self.qvel).max(axis=1) > BLOWUP_QVEL)
+        # MuJoCo resets a diverging simulation itself (warning 'Nan, Inf or huge value in QACC'),
+        # which shows as simulation time that did not advance.
+        bad |= self.state[:, 0] < t_before + 0.5 * self.cfg.control_dt
+        return bad
+
+    def read(self) -> BodyState:
+        n, d, lay = self.n, self._kin, self.layout
+        pos = np.empty((n, 17, 3))
+        quat = np.empty((n, 17, 4))
+        qpos = self.qpos
+        for i in range(n):
+            d.qpos[:] = qpos[i]
+            mujoco.mj_kinematics(self.model, d)
+            pos[i] = d.xpos[1:]
+            quat[i] = d.xquat[1:]
+        s = self._sensors
+        return BodyState(
+            qpos=qpos.copy(), qvel=self.qvel.copy(), body_pos=pos, body_rot=R.from_wxyz(quat),
+            body_linvel=s[:, lay.linvel].reshape(n, 17, 3), body_angvel=s[:, lay.angvel].reshape(n, 17, 3),
+            actuator_force=s[:, lay.actuator_force].copy(),
+        )

@@ -1,0 +1,60 @@
+"""Checkpoints: a small policy file (shippable) and a full resume file (optimiser, env, RNG)."""
+from __future__ import annotations
+
+import dataclasses
+import os
+from pathlib import Path
+
+import torch
+
+from mhc_core import config as config_io
+from mhc_core.sim.env import EnvConfig
+from mhc_core.training.networks import ActorCritic, NetworkConfig
+
+POLICY_FORMAT = 1
+
+
+class CheckpointError(ValueError):
+    pass
+
+
+def atomic_save(obj, path: Path) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    torch.save(obj, tmp)
+    os.replace(tmp, path)
+
+
+def save_policy(model: ActorCritic, env_cfg: EnvConfig, path: Path, meta: dict | None = None) -> None:
+    atomic_save({"format": POLICY_FORMAT, "network": dataclasses.asdict(model.cfg), "env": dataclasses.asdict(env_cfg),
+                 "obs_size": model.obs_size, "n_actions": model.n_actions,
+                 "state_dict": model.state_dict(),
+                 "meta": meta or {}}, path)
+
+
+def load_policy(path: str | Path) -> tuple[ActorCritic, EnvConfig, dict]:
+    """The policy and the environment configuration it was trained with."""
+    path = Path(path)
+    if not path.is_file():
+        raise CheckpointError(f"{path}: checkpoint not found")
+    try:
+        ck = torch.load(path, map_location="cpu", weights_only=False)
+    except Exception as exc:
+        raise CheckpointError(f"{path}: not a readable checkpoint (corrupt or truncated?): {exc}") from None
+    if not isinstance(ck, dict) or ck.get("format") != POLICY_FORMAT:
+        raise CheckpointError(f"{path}: field 'format' is {ck.get('format') if isinstance(ck, dict) else None}, "
+                              f"expected {POLICY_FORMAT}")
+    for key in ("network", "env", "obs_size", "n_actions", "state_dict"):
+        if key not in ck:
+            raise CheckpointError(f"{path}: missing field '{key}'")
+    env_cfg = config_io.build(EnvConfig, ck["env"], str(path))
+    net_cfg = config_io.build(NetworkConfig, ck["network"], str(path))
+    model = ActorCritic(ck["obs_size"], ck["n_actions"], net_cfg)
+    if env_cfg.obs_size != ck["obs_size"]:
+        raise CheckpointError(f"{path}: obs_size {ck['obs_size']} does not match its env config ({env_cfg.obs_size})")
+    try:
+        model.load_state_dict(ck["state_dict"])
+    except RuntimeError as exc:
+        raise CheckpointError(f"{path}: weights do not fit the network: {exc}") from None
+    model.eval()
+    return model, env_cfg, ck.get("meta", {})

@@ -1,0 +1,30 @@
+"""Everything a training run is, as data (YAML in configs/)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from mhc_core.sim.env import EnvConfig
+from mhc_core.training.networks import NetworkConfig
+from mhc_core.training.ppo import PPOConfig
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    name: str = "mhc"
+    seed: int = 0
+    max_samples: int = 100_000_000
+    max_wall_s: float = 36_000.0
+    save_every: int = 10  # iterations
+    eval_every: int = 10
+    eval_clips: int = 16
+    eval_steps: int = 150
+    torch_threads: int = 2
+    tensorboard: bool = True
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    env: EnvConfig = EnvConfig()
+    network: NetworkConfig = NetworkConfig()
+    ppo: PPOConfig = PPOConfig()
+    run: RunConfig = RunConfig()

@@ -1,0 +1,54 @@
+"""The PPO update (clipped surrogate, clipped value loss), CleanRL-style."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+from torch import nn
+
+from mhc_core.training.networks import ActorCritic
+from mhc_core.training.storage import RolloutStorage
+
+
+@dataclass(frozen=True)
+class PPOConfig:
+    steps_per_env: int = 32
+    epochs: int = 5
+    minibatch: int = 4096
+    lr: float = 2e-4
+    gamma: float = 0.98
+    lam: float = 0.95
+    clip: float = 0.2
+    value_coef: float = 1.0
+    bound_coef: float = 10.0  # keeps action means inside [-1, 1]
+    max_grad_norm: float = 1.0
+
+
+def ppo_update(model: ActorCritic, opt: torch.optim.Optimizer, storage: RolloutStorage, cfg: PPOConfig,
+               generator: torch.Generator) -> dict[str, float]:
+    stats = {"policy_loss": 0.0, "value_loss": 0.0, "approx_kl": 0.0, "clip_frac": 0.0}
+    n = 0
+    for _ in range(cfg.epochs):
+        for obs, act, old_logp, adv, ret, old_v in storage.minibatches(cfg.minibatch, generator):
+            dist = model.distribution(obs)
+            logp = dist.log_prob(act).sum(-1)
+            ratio = (logp - old_logp).exp()
+            pg = -torch.min(ratio * adv, ratio.clamp(1 - cfg.clip, 1 + cfg.clip) * adv).mean()
+            v = model.value(obs)
+            v_clip = old_v + (v - old_v).clamp(-cfg.clip, cfg.clip)
+            v_loss = torch.max((v - ret) ** 2, (v_clip - ret) ** 2).mean()
+            bound = (dist.mean.abs() - 1.0).clamp(min=0).pow(2).sum(-1).mean()
+            loss = pg + cfg.value_coef * v_loss + cfg.bound_coef * bound
+            opt.zero_grad(set_to_none=True)
+            loss.backward()
+            # clipped apart: the critic's large early value errors must not shrink the actor's step
+            nn.utils.clip_grad_norm_(model.actor.parameters(), cfg.max_grad_norm)
+            nn.utils.clip_grad_norm_(model.critic.parameters(), cfg.max_grad_norm)
+            opt.step()
+            with torch.no_grad():
+                stats["policy_loss"] += pg.item()
+                stats["value_loss"] += v_loss.item()
+                stats["approx_kl"] += ((ratio - 1) - (logp - old_logp)).mean().item()
+                stats["clip_frac"] += ((ratio - 1).abs() > cfg.clip).float().mean().item()
+            n += 1
+    return {k: v / max(n, 1) for k, v in stats.items()}

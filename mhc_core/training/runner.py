@@ -1,0 +1,150 @@
+"""The training loop, top to bottom: collect -> GAE -> PPO update -> log -> evaluate -> save.
+
+Resumable bit-for-bit: `resume.pt` holds the model, optimiser, environment state (physics,
+directives, the directive bank as seeds), and every RNG; it is written at iteration boundaries.
+"""
+from __future__ import annotations
+
+import csv
+import dataclasses
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+import torch
+from tqdm import tqdm
+
+from mhc_core.evaluation.quick import QuickEval
+from mhc_core.sim.env import MHCEnv
+from mhc_core.training.checkpoint import atomic_save, save_policy
+from mhc_core.training.config import TrainConfig
+from mhc_core.training.networks import ActorCritic
+from mhc_core.training.ppo import ppo_update
+from mhc_core.training.storage import RolloutStorage
+
+CSV_FIELDS = ("iteration", "samples", "wall_s", "samples_per_s", "reward", "track", "episode_length",
+              "fall_rate", "approx_kl", "value_loss", "eval_success", "eval_mpjpe_mm", "blowups")
+
+
+class Trainer:
+    def __init__(self, cfg: TrainConfig, run_dir: str | Path, resume: bool = False):
+        self.cfg, self.run_dir = cfg, Path(run_dir)
+        self.run_dir.mkdir(parents=True, exist_ok=True)
+        torch.set_num_threads(cfg.run.torch_threads)
+        torch.manual_seed(cfg.run.seed)
+        self.env = MHCEnv(dataclasses.replace(cfg.env, seed=cfg.run.seed))
+        self.model = ActorCritic(cfg.env.obs_size, self.env.model.nu, cfg.network)
+        self.opt = torch.optim.Adam(self.model.parameters(), lr=cfg.ppo.lr)
+        self.generator = torch.Generator().manual_seed(cfg.run.seed)
+        self.storage = RolloutStorage(cfg.ppo.steps_per_env, self.env.n, cfg.env.obs_size, self.env.model.nu)
+        self.quick_eval = QuickEval(cfg.env, cfg.run.eval_clips, cfg.run.eval_steps)
+        self.iteration, self.samples, self.wall = 0, 0, 0.0
+        self.best_success = -1.0
+        self._tb = None
+        self.obs = self.env.reset()
+        if resume and (self.run_dir / "resume.pt").is_file():
+            self._load_resume()
+        (self.run_dir / "config.json").write_text(json.dumps(dataclasses.asdict(cfg), indent=2))
+
+    # -- persistence -----------------------------------------------------------------------
+    def _save_resume(self) -> None:
+        atomic_save({"model": self.model.state_dict(), "opt": self.opt.state_dict(), "env": self.env.get_state(),
+                     "torch_rng": torch.get_rng_state(), "generator": self.generator.get_state(),
+                     "iteration": self.iteration, "samples": self.samples, "wall": self.wall,
+                     "best_success": self.best_success}, self.run_dir / "resume.pt")
+
+    def _load_resume(self) -> None:
+        ck = torch.load(self.run_dir / "resume.pt", map_location="cpu", weights_only=False)
+        self.model.load_state_dict(ck["model"])
+        self.opt.load_state_dict(ck["opt"])
+        self.env.set_state(ck["env"])
+        torch.set_rng_state(ck["torch_rng"])
+        self.generator.set_state(ck["generator"])
+        self.iteration, self.samples, self.wall = ck["iteration"], ck["samples"], ck["wall"]
+        self.best_success = ck["best_success"]
+        self.obs = self.env.observe()
+
+    def _log(self, row: dict) -> None:
+        if self.cfg.run.tensorboard:
+            if self._tb is None:
+                from torch.utils.tensorboard import SummaryWriter
+
+                self._tb = SummaryWriter(str(self.run_dir / "tb"))
+            for k, v in row.items():
+                if isinstance(v, (int, float)) and k not in ("iteration", "samples"):
+                    self._tb.add_scalar(k, v, self.samples)
+        path = self.run_dir / "progress.csv"
+        new = not path.is_file()
+        with open(path, "a", newline="") as f:
+            w = csv.DictWriter(f, CSV_FIELDS)
+            if new:
+                w.writeheader()
+            w.writerow({k: row.get(k, "") for k in CSV_FIELDS})
+
+    # -- one iteration ---------------------------------------------------------------------
+    def collect(self) -> dict:
+        cfg, env, model = self.cfg, self.env, self.model
+        ep_len, falls, episodes, track = [], 0, 0, []
+        obs = torch.from_numpy(self.obs)
+        for _ in range(cfg.ppo.steps_per_env):
+            with torch.no_grad():
+                dist = model.distribution(obs)
+                action = dist.sample()
+                logp = dist.log_prob(action).sum(-1)
+                value = model.value(obs)
+            out = env.step(action.numpy())
+            reward = torch.from_numpy(out.reward)
+            if out.truncated.any():  # the directive ended, not the task: bootstrap its value
+                with torch.no_grad():
+                    final_v = model.value(torch.from_numpy(out.final_obs[out.truncated]))
+                reward[torch.from_numpy(out.truncated)] += cfg.ppo.gamma * final_v
+            done = torch.from_numpy(out.terminated | out.truncated).float()
+            self.storage.add(obs, action, logp, value, reward, done)
+            obs = torch.from_numpy(out.obs)
+            track.append(out.info["track"].mean())
+            if "episode_length" in out.info:
+                ep_len += list(out.info["episode_length"])
+                falls += int(out.info["episode_terminated"].sum())
+                episodes += len(out.info["episode_length"])
+        self.obs = obs.numpy()
+        with torch.no_grad():
+            last_v = model.value(obs)
+        model.norm.update(self.storage.obs.reshape(-1, self.storage.obs.shape[-1]))
+        self.storage.compute_gae(last_v, cfg.ppo.gamma, cfg.ppo.lam)
+        return {"reward": float(self.storage.rewards.mean()), "track": float(np.mean(track)),
+                "episode_length": float(np.mean(ep_len)) if ep_len else "", "fall_rate": falls / max(episodes, 1)}
+
+    def train(self, progress: bool = True) -> Path:
+        cfg = self.cfg
+        per_iter = cfg.ppo.steps_per_env * self.env.n
+        bar = tqdm(total=cfg.run.max_samples, initial=self.samples, unit="samples", disable=not progress,
+                   dynamic_ncols=True)
+        while self.samples < cfg.run.max_samples and self.wall < cfg.run.max_wall_s:
+            t0 = time.time()
+            row = self.collect()
+            row.update(ppo_update(self.model, self.opt, self.storage, cfg.ppo, self.generator))
+            self.iteration += 1
+            self.samples += per_iter
+            self.wall += time.time() - t0
+            row.update(iteration=self.iteration, samples=self.samples, wall_s=round(self.wall, 1),
+                       samples_per_s=round(per_iter / (time.time() - t0)), blowups=self.env.blowups)
+            if self.iteration % cfg.run.eval_every == 0:
+                ev = self.quick_eval(self.model)
+                row.update(eval_success=ev["success"], eval_mpjpe_mm=round(ev["mpjpe_mm"], 1))
+                save_policy(self.model, cfg.env, self.run_dir / "policy.pt", {"iteration": self.iteration,
+                            "samples": self.samples, "wall_s": self.wall, **ev})
+                if ev["success"] > self.best_success:
+                    self.best_success = ev["success"]
+                    save_policy(self.model, cfg.env, self.run_dir / "best.pt", {"iteration": self.iteration,
+                                "samples": self.samples, "wall_s": self.wall, **ev})
+            self._log(row)
+            bar.update(per_iter)
+            bar.set_postfix(sps=row["samples_per_s"], rew=f"{row['reward']:.3f}", track=f"{row['track']:.3f}",
+                            ev=row.get("eval_success", "-"))
+            if self.iteration % cfg.run.save_every == 0:
+                self._save_resume()
+        self._save_resume()
+        save_policy(self.model, cfg.env, self.run_dir / "policy.pt", {"iteration": self.iteration, "samples": self.samples})
+        bar.close()
+        return self.run_dir

@@ -1,0 +1,67 @@
+import numpy as np
+import pytest
+
+from mhc_core.directives import LAYOUT, Directive, DirectiveError
+from mhc_core.directives.directive import from_features
+from mhc_core.directives.episodes import ClipDirectives, EpisodeConfig, sample_episode_directive
+from mhc_core.directives.masks import PRESETS, drop_joints, preset
+
+
+def test_layout_has_the_four_channels():
+    assert LAYOUT.size == 15 + 78 + 31 + 31 + 51 + 51
+    full = preset("full")
+    assert full.all()
+    proprio = preset("proprio")
+    assert proprio[LAYOUT.slices["dof"]].all() and not proprio[LAYOUT.slices["global_pos"]].any()
+    assert not preset("root")[LAYOUT.slices["root_xy"]].any()  # the joystick gives no absolute position
+    assert preset("keypoints").sum() == 51
+    assert preset("vr").sum() == 9  # head and both hands
+
+
+def test_joint_level_masking_drops_a_fraction_of_bodies(rng):
+    m = drop_joints(preset("keypoints"), 0.5, rng)
+    assert m.sum() == 51 - 3 * round(0.5 * 17)
+    kept = m[LAYOUT.slices["global_pos"]].reshape(17, 3)
+    assert np.all(kept.all(1) | ~kept.any(1))  # a body is dropped whole
+    with pytest.raises(ValueError, match="fraction"):
+        drop_joints(preset("full"), 1.5, rng)
+
+
+def test_directive_validation_errors(lib):
+    d = from_features(lib.features[0], label="x")
+    with pytest.raises(DirectiveError, match=r"shape \(L, 257\)"):
+        Directive(d.values[:, :100], d.mask)
+    with pytest.raises(DirectiveError, match=r"mask must have shape"):
+        Directive(d.values, d.mask[:10])
+    with pytest.raises(DirectiveError, match="boolean"):
+        Directive(d.values, d.mask.astype(float))
+    bad = d.values.copy()
+    bad[5, LAYOUT.slices["global_pos"].start + 3 * 2 + 1] = np.nan
+    with pytest.raises(DirectiveError, match=r"step 5, field global_pos\[head\]\.y"):
+        Directive(bad, d.mask)
+    # NaN under the mask is ignored and zeroed
+    ok = Directive(bad, preset("proprio"))
+    assert np.isfinite(ok.values).all() and not ok.values[:, LAYOUT.slices["global_pos"]].any()
+    with pytest.raises(KeyError, match="unknown mask preset"):
+        preset("everything")
+
+
+def test_episode_directives_follow_section_4_1(lib, rng):
+    src = ClipDirectives(lib)
+    cfg = EpisodeConfig()
+    seen = set()
+    for _ in range(10):
+        d = sample_episode_directive(src, rng, cfg)
+        assert d.length == 300 and d.qpos.shape == (300, 38)
+        assert any(np.array_equal(d.mask & PRESETS[p], d.mask) for p in PRESETS)
+        seen.add(d.label)
+        root = d.qpos[:, :2]
+        assert np.linalg.norm(np.diff(root, axis=0), axis=1).max() < 0.3  # segments are placed end to start
+    assert len(seen) > 3
+
+
+def test_episode_sampling_is_seeded(lib):
+    src = ClipDirectives(lib)
+    a = sample_episode_directive(src, np.random.default_rng(5), EpisodeConfig())
+    b = sample_episode_directive(src, np.random.default_rng(5), EpisodeConfig())
+    assert np.array_equal(a.values, b.values) and np.array_equal(a.mask, b.mask)

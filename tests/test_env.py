@@ -1,0 +1,148 @@
+import dataclasses
+
+import numpy as np
+import pytest
+
+from mhc_core.directives.directive import Directive, from_features
+from mhc_core.directives.layout import LAYOUT
+from mhc_core.directives.masks import preset
+from mhc_core.sim.env import EnvConfig, MHCEnv
+from mhc_core.sim.rewards import CASCADE, tracking_reward
+
+SMALL = EnvConfig(n_envs=4, bank_size=4, fallen_init_prob=0.0, nthread=1)
+# The one standing frame (of ~700 frames with the pelvis above 0.8 m) whose pose, held rigidly by
+# ASE's PD gains, stays balanced for 5 s; every other falls, so the policy must balance.
+BALANCED = ("Counter_Atk01", 45)
+
+
+@pytest.fixture(scope="module")
+def env(lib):
+    e = MHCEnv(SMALL, library=lib)
+    yield e
+    e.close()
+
+
+def hold_directive(lib, clip, frame, steps):
+    f = lib.features[lib.index(clip)].slice(slice(frame, frame + 1))
+    d = from_features(f, label=f"{clip}@{frame}")
+    return Directive(np.repeat(d.values, steps, 0), d.mask, 30, d.label, np.repeat(d.qpos, steps, 0),
+                     np.zeros((steps, 37)))
+
+
+def test_reset_and_step_shapes(env):
+    obs = env.reset()
+    assert obs.shape == (4, SMALL.obs_size) and obs.dtype == np.float32 and np.isfinite(obs).all()
+    out = env.step(np.zeros((4, 31)))
+    assert out.obs.shape == obs.shape and out.reward.shape == (4,)
+    assert out.terminated.dtype == bool and out.truncated.shape == (4,)
+
+
+def test_pd_held_standing_pose_stays_up_for_5s(lib):
+    env = MHCEnv(dataclasses.replace(SMALL, n_envs=1, auto_reset=False), library=lib)
+    d = hold_directive(lib, *BALANCED, 151)
+    env.set_directive(0, d)
+    env.place([0], d.qpos[:1], d.qvel[:1])
+    for _ in range(150):
+        out = env.step(np.zeros((1, 31)))
+        assert not out.terminated[0]
+    assert env.state.body_pos[0, 0, 2] > 0.75
+    env.close()
+
+
+def test_termination_fires_on_a_fall(lib):
+    env = MHCEnv(dataclasses.replace(SMALL, n_envs=1, auto_reset=False, fallen_init_prob=0.1), library=lib)
+    d = hold_directive(lib, "Idle_Ready", 0, 301)
+    env.set_directive(0, d)
+    q, v = env.fallen_pool.sample(np.random.default_rng(0), (0.0, 0.0))  # lying on the ground
+    env.place([0], q[None], v[None])
+    fired = [env.step(np.zeros((1, 31))).terminated[0] for _ in range(30)]
+    assert any(fired) and fired.index(True) == env.cfg.max_fallen_steps
+    env.close()
+
+
+def test_reward_is_maximal_at_the_directive_and_drops_with_divergence(env, lib):
+    env.reset()
+    f = lib.features[lib.index("WalkForward01")]
+    d = from_features(f)
+    for i in range(4):
+        env.set_directive(i, d)
+    q = np.repeat(d.qpos[:1], 4, 0).copy()
+    q[1, 7:] += 0.2
+    q[2, 7:] += 0.5
+    q[3, 0] += 0.5
+    env.place(np.arange(4), q, np.repeat(d.qvel[:1], 4, 0))
+    r, _ = tracking_reward(env.state, env.reference(0), env.mask)
+    assert r[0] == pytest.approx(1.0, abs=1e-6)
+    assert r[0] > r[1] > r[2] and r[3] < r[0]
+
+
+@pytest.mark.parametrize("channel", ["root", "theta", "local", "global"])
+def test_each_channel_mask_removes_exactly_its_terms(env, lib, channel):
+    from mhc_core.directives.layout import CHANNELS
+
+    env.reset()
+    d = from_features(lib.features[lib.index("RunForward")])
+    mask = ~LAYOUT.channel_mask(channel)
+    for i in range(4):
+        env.set_directive(i, d.with_mask(mask))
+    q = np.repeat(d.qpos[:1], 4, 0).copy()
+    q[:, 7:] += np.linspace(0, 0.3, 4)[:, None]
+    env.place(np.arange(4), q, np.repeat(d.qvel[:1], 4, 0))
+    _, terms = tracking_reward(env.state, env.reference(0), env.mask)
+    dropped = {t for t, field, _, _ in CASCADE if field in CHANNELS[channel]}
+    for term, values in terms.items():
+        assert np.isnan(values).all() == (term in dropped), term
+
+
+def test_masked_channel_cannot_leak(env, lib):
+    """Garbage in a masked channel changes nothing: not the reward, not the observation."""
+    env.reset()
+    d = from_features(lib.features[lib.index("RunForward")])
+    noisy = d.values.copy()
+    noisy[:, LAYOUT.slices["global_pos"]] += 5.0
+    mask = preset("proprio")
+    a, b = d.with_mask(mask), Directive(noisy, d.mask, 30, "", d.qpos, d.qvel).with_mask(mask)
+    env.set_directive(0, a)
+    env.set_directive(1, b)
+    env.place(np.arange(2), np.repeat(d.qpos[:1], 2, 0), np.repeat(d.qvel[:1], 2, 0))
+    r, _ = tracking_reward(env.state, env.reference(0), env.mask)
+    obs = env.observe()
+    assert r[0] == r[1] and np.array_equal(obs[0], obs[1])
+
+
+def test_same_seed_same_rollout(lib):
+    def run():
+        e = MHCEnv(dataclasses.replace(SMALL, fallen_init_prob=0.5), library=lib)
+        rng = np.random.default_rng(1)
+        obs = [e.reset()]
+        for _ in range(40):
+            obs.append(e.step(rng.uniform(-0.3, 0.3, (4, 31))).obs)
+        e.close()
+        return np.stack(obs)
+
+    assert np.array_equal(run(), run())
+
+
+def test_state_round_trip_continues_identically(lib):
+    e = MHCEnv(SMALL, library=lib)
+    e.reset()
+    rng = np.random.default_rng(2)
+    for _ in range(20):
+        e.step(rng.uniform(-0.3, 0.3, (4, 31)))
+    saved = e.get_state()
+    acts = rng.uniform(-0.3, 0.3, (30, 4, 31))
+    first = [e.step(a).obs for a in acts]
+    e.set_state(saved)
+    second = [e.step(a).obs for a in acts]
+    assert np.array_equal(np.stack(first), np.stack(second))
+    e.close()
+
+
+def test_blowup_is_detected_reset_and_reported(lib):
+    e = MHCEnv(dataclasses.replace(SMALL, n_envs=2), library=lib)
+    e.reset()
+    e.physics.state[0, 1 + 38] = 1e6  # a diverged velocity
+    out = e.step(np.zeros((2, 31)))
+    assert out.terminated[0] and not out.terminated[1] and e.blowups == 1
+    assert np.isfinite(out.obs).all()
+    e.close()
