@@ -14,7 +14,8 @@ from mhc_core import paths
 
 
 class LazyGroup(click.Group):
-    lazy = {"fsm": "fsm.cli:fsm", "plan": "planning.cli:plan"}
+    lazy = {"fsm": "fsm.cli:fsm", "plan": "planning.cli:plan", "eval": "mhc_core.evaluation.cli:eval_group",
+            "demo": "fsm.cli:demo"}
 
     def list_commands(self, ctx):
         return sorted(set(super().list_commands(ctx)) | set(self.lazy))
@@ -146,6 +147,31 @@ def joint_ranges(write):
 
 if __name__ == "__main__":
     main()
+
+
+# --------------------------------------------------------------------------------------- bench
+@main.group()
+def bench():
+    """Benchmarks (machine-readable; never part of the tests)."""
+
+
+@bench.command("env")
+@click.option("--n-envs", type=int, default=128)
+@click.option("--substeps", type=int, default=None, help="default: the physics configuration's")
+@click.option("--steps", type=int, default=200)
+@click.option("--json", "as_json", is_flag=True)
+def bench_env_cmd(n_envs, substeps, steps, as_json):
+    """Physics alone vs the full env step vs env + policy inference, in control steps/s."""
+    import dataclasses
+
+    from mhc_core.sim.bench import bench_env
+    from mhc_core.sim.env import EnvConfig
+
+    cfg = EnvConfig(n_envs=n_envs)
+    if substeps:
+        cfg = dataclasses.replace(cfg, physics=dataclasses.replace(cfg.physics, substeps=substeps))
+    r = bench_env(cfg, steps=steps)
+    _emit(r, as_json, [f"{k}: {v}" for k, v in r.items()])
 
 
 # --------------------------------------------------------------------------------------- train

@@ -1,22 +1,19 @@
 """Headless rendering of humanoid trajectories to mp4 (imageio + its bundled ffmpeg).
 
-MuJoCo picks its GL backend from MUJOCO_GL; we default it to EGL (Mesa's software EGL runs on
-CPU-only machines). Shadows and reflections are off: 4x faster in software GL (measured).
+MuJoCo picks its GL backend from MUJOCO_GL (mhc_core defaults it to EGL). Shadows and reflections are off: 4x faster in software GL (measured).
 """
 from __future__ import annotations
 
-import os
+import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Sequence
 
-os.environ.setdefault("MUJOCO_GL", "egl")
-
-import imageio.v2 as imageio  # noqa: E402
-import mujoco  # noqa: E402
-import numpy as np  # noqa: E402
-from PIL import Image, ImageDraw  # noqa: E402
-from tqdm import tqdm  # noqa: E402
+import imageio.v2 as imageio
+import mujoco
+import numpy as np
+from PIL import Image, ImageDraw
+from tqdm import tqdm
 
 
 @dataclass(frozen=True)
@@ -85,3 +82,41 @@ def render_video(model: mujoco.MjModel, qpos: np.ndarray, out: str | Path, cfg: 
     finally:
         renderer.close()
     return out
+
+
+def _point_parameters(params: dict) -> list[Marker]:
+    """Goal-like parameters ([x, y] or lists of them) as floor markers."""
+    out = []
+    for value in params.values():
+        try:
+            pts = np.asarray(value, float)
+        except (TypeError, ValueError):
+            continue
+        if pts.ndim == 1 and len(pts) in (2, 3):
+            out.append(Marker(tuple(pts)))
+        elif pts.ndim == 2 and pts.shape[1] in (2, 3):
+            out += [Marker(tuple(p), rgba=(0.2, 0.6, 1.0, 0.8)) for p in pts]
+    return out
+
+
+def episode_video_hook(executor, frame_step: int = 2, cfg: RenderConfig = RenderConfig(width=480, height=360)):
+    """An FSM-runner hook writing episode.mp4: the simulated humanoid (every control step of the
+    executor's record), goal markers, and a caption with the machine's state and the directive."""
+    def hook(record, out_dir) -> Path:
+        tr = executor.trajectories[0]
+        qpos = np.array(tr.qpos)[::frame_step]
+        labels = tr.labels[::frame_step]
+        ticks = np.array(record.trajectory.time)
+        states = record.trajectory.state
+        dt = tr.dt * frame_step
+        markers = _point_parameters(record.parameters)
+
+        def caption(t):
+            k = int(np.searchsorted(ticks, t * dt, side="right")) - 1
+            state = states[k] if 0 <= k < len(states) else ""
+            return f"{record.machine}  t={t * dt:5.1f}s  state: {state}\n{labels[t][:70]}"
+
+        out = Path(out_dir) / "episode.mp4"
+        return render_video(executor.env.model, qpos, out, dataclasses.replace(cfg, fps=1 / dt),
+                            caption=caption, markers=lambda t: markers)
+    return hook

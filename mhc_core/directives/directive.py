@@ -1,6 +1,7 @@
 """The directive type: a motion in the four channels plus a boolean mask over its dimensions."""
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -22,6 +23,9 @@ class Directive:
     label: str = ""
     qpos: np.ndarray | None = field(default=None, repr=False)  # (L, 38) when made from a full motion
     qvel: np.ndarray | None = field(default=None, repr=False)  # (L, 37) likewise
+    # "world": positions and headings are absolute. "humanoid": the executor anchors the
+    # directive's first root position and heading at the humanoid's own when it starts.
+    frame: str = "world"
 
     def __post_init__(self):
         values = np.asarray(self.values)
@@ -40,6 +44,8 @@ class Directive:
             step, dim = np.argwhere(bad)[0]
             raise DirectiveError(f"{where}: NaN or infinite value at step {step}, field {LAYOUT.describe(int(dim))} "
                                  f"({int(bad.sum())} bad entries)")
+        if self.frame not in ("world", "humanoid"):
+            raise DirectiveError(f"{where}: frame must be 'world' or 'humanoid', got '{self.frame}'")
         if not (self.fps > 0):
             raise DirectiveError(f"{where}: fps must be positive, got {self.fps}")
         if self.qpos is not None and np.shape(self.qpos) != (len(values), 38):
@@ -68,12 +74,12 @@ class Directive:
         mask = np.asarray(mask)
         if mask.shape != self.mask.shape:
             raise DirectiveError(f"mask must have shape {self.mask.shape}, got {mask.shape}")
-        return Directive(self.values, self.mask & mask, self.fps, self.label if label is None else label, self.qpos, self.qvel)
+        return dataclasses.replace(self, mask=self.mask & mask, label=self.label if label is None else label)
 
     def slice(self, start: int, stop: int) -> "Directive":
         q = None if self.qpos is None else self.qpos[start:stop]
         v = None if self.qvel is None else self.qvel[start:stop]
-        return Directive(self.values[start:stop], self.mask, self.fps, self.label, q, v)
+        return dataclasses.replace(self, values=self.values[start:stop], qpos=q, qvel=v)
 
 
 def values_from_features(f: MotionFeatures) -> np.ndarray:

@@ -2,6 +2,7 @@
 with random in-plane rotations, and per-episode masks."""
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -52,7 +53,7 @@ def place(d: Directive, yaw: float, start_xy) -> Directive:
     shift = np.asarray(start_xy, np.float64) - pivot
     q = None if d.qpos is None else transform_qpos(d.qpos, yaw, pivot, shift)
     v = None if d.qvel is None else transform_qvel(d.qvel, yaw)
-    return Directive(transform_values(d.values, yaw, pivot, shift), d.mask, d.fps, d.label, q, v)
+    return dataclasses.replace(d, values=transform_values(d.values, yaw, pivot, shift), qpos=q, qvel=v)
 
 
 def sample_segments(source: ClipDirectives, rng: np.random.Generator, cfg: EpisodeConfig) -> list[Directive]:

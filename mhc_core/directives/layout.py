@@ -87,3 +87,6 @@ def _layout() -> DirectiveLayout:
 
 
 LAYOUT = _layout()
+# What the policy sees of each directive step: everything but the 6D joint rotations, which the
+# hinge angles already give exactly (78 fewer inputs per step, a quarter of the encoder's cost).
+OBS_INDEX = np.flatnonzero(~LAYOUT.field_mask("joint_rot"))

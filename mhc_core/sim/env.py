@@ -11,7 +11,7 @@ import numpy as np
 
 from mhc_core.directives.directive import Directive
 from mhc_core.directives.episodes import ClipDirectives, DirectiveBank, EpisodeConfig
-from mhc_core.directives.layout import LAYOUT
+from mhc_core.directives.layout import LAYOUT, OBS_INDEX
 from mhc_core.motion.library import MotionLibrary, load_library
 from mhc_core.sim.actions import ActionConfig, ActionMap
 from mhc_core.sim.character import PhysicsConfig, build_model
@@ -42,13 +42,14 @@ class EnvConfig:
     max_fallen_steps: int = 10  # consecutive fallen steps before termination
     terminate_on_fall: bool = True
     auto_reset: bool = True
+    compute_rewards: bool = True  # the executor needs none
     clips: tuple[str, ...] | None = None  # subset of the library; None = all 87
     nthread: int = 2
     seed: int = 0
 
     @property
     def obs_size(self) -> int:
-        return PROPRIO_SIZE + LAYOUT.size * (len(self.window) + 1)
+        return PROPRIO_SIZE + len(OBS_INDEX) * (len(self.window) + 1)
 
 
 @dataclass
@@ -158,8 +159,9 @@ class MHCEnv:
         s = self.state
         idx = self.t[:, None] + np.asarray(self.cfg.window)[None, :]
         rows = self.values[np.arange(self.n)[:, None], idx]
-        window = directive_relative(rows, self.mask, s.body_pos[:, 0], s.body_rot[:, 0])
-        return np.concatenate([proprioception(s), window.reshape(self.n, -1), self.mask.astype(np.float32)], axis=1)
+        window = directive_relative(rows, self.mask, s.body_pos[:, 0], s.body_rot[:, 0])[:, :, OBS_INDEX]
+        mask = self.mask[:, OBS_INDEX].astype(np.float32)
+        return np.concatenate([proprioception(s), window.reshape(self.n, -1), mask], axis=1)
 
     def reference(self, offset: int = 0) -> np.ndarray:
         """Directive rows at each humanoid's t + offset, (N, D) world frame."""
@@ -182,8 +184,11 @@ class MHCEnv:
         self.t += 1
         s = self.physics.read()
         self.state = s
-        track, terms = tracking_reward(s, ref_next, self.mask)
-        energy = energy_cost(actions, self.prev_actions, s.actuator_force, self.cfg.rewards)
+        if self.cfg.compute_rewards:
+            track, terms = tracking_reward(s, ref_next, self.mask)
+            energy = energy_cost(actions, self.prev_actions, s.actuator_force, self.cfg.rewards)
+        else:
+            track, terms, energy = np.zeros(self.n), {}, np.zeros(self.n)
         reward = self.cfg.rewards.w_track * track - energy
         reward[blown] = 0.0
         self.prev_actions = actions
@@ -196,6 +201,7 @@ class MHCEnv:
         if self.cfg.terminate_on_fall:
             terminated |= (self.fallen_steps > self.cfg.max_fallen_steps) & (self.grace == 0)
         truncated = (self.t >= self.length) & ~terminated
+        self.t = np.minimum(self.t, self.length)  # without auto-reset a finished directive holds its last step
         self.episode_return += reward
 
         obs = self.observe()

@@ -45,7 +45,7 @@ def _rot6d_to_matrix(r6: np.ndarray) -> np.ndarray:
     a = a / np.maximum(np.linalg.norm(a, axis=-1, keepdims=True), 1e-8)
     b = b - np.sum(a * b, -1, keepdims=True) * a
     b = b / np.maximum(np.linalg.norm(b, axis=-1, keepdims=True), 1e-8)
-    return np.stack([a, b, np.cross(a, b)], axis=-1)
+    return np.stack([a, b, R.cross(a, b)], axis=-1)
 
 
 def _masked_mse(err2: np.ndarray, m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -1,0 +1,106 @@
+"""Directive builders: each modality of the paper's Figure 4 turned into a masked directive.
+
+All return `Directive`s at 30 Hz. Joystick directives are absolute (world headings); clip
+directives are anchored by the executor at the humanoid's position and heading when they start.
+Every builder validates its input and names the argument at fault.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from mhc_core import rotations as R
+from mhc_core.directives.directive import Directive, DirectiveError, from_features
+from mhc_core.directives.layout import LAYOUT
+from mhc_core.directives.masks import preset
+from mhc_core.motion.library import LIBRARY_FPS, MotionLibrary, load_library
+from mhc_core.skeleton import LOWER_BODY, UPPER_BODY
+
+STAND_HEIGHT = 0.89  # m: the data's median standing pelvis height
+MAX_SPEED = 4.0  # m/s: beyond anything in the data
+DEFAULT_SECONDS = 10.0
+
+
+def _finite(name: str, value, lo: float | None = None, hi: float | None = None) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise DirectiveError(f"argument '{name}' must be a number, got {value!r}") from None
+    if not math.isfinite(v):
+        raise DirectiveError(f"argument '{name}' must be finite, got {value!r}")
+    if (lo is not None and v < lo) or (hi is not None and v > hi):
+        raise DirectiveError(f"argument '{name}' = {v} is outside [{lo}, {hi}]")
+    return v
+
+
+def clip(name: str, start: float = 0.0, speed: float = 1.0, rotation: float = 0.0, mask: str = "full",
+         library: MotionLibrary | None = None) -> Directive:
+    """A mocap clip from `start` seconds, played at `speed`, turned by `rotation` radians."""
+    lib = library or load_library()
+    try:
+        c = lib.clip(name)
+    except KeyError as exc:
+        raise DirectiveError(str(exc)) from None
+    start = _finite("start", start, 0.0, c.duration)
+    speed = _finite("speed", speed, 0.05, 5.0)
+    rotation = _finite("rotation", rotation)
+    times = np.arange(start, c.duration + 1e-9, speed / LIBRARY_FPS)
+    motion = lib.sample(c.name, times)
+    if rotation:
+        motion = motion.transformed(yaw=rotation)
+    d = from_features(lib.features_of(motion), preset(mask), label=f"clip({c.name})")
+    return dataclasses.replace(d, frame="humanoid")
+
+
+def joystick(velocity: float = 0.0, heading: float = 0.0, height: float | None = None,
+             direction: float | None = None, seconds: float = DEFAULT_SECONDS) -> Directive:
+    """Root channels only: planar `velocity` (m/s) along `direction` (world yaw, default: heading),
+    facing `heading` (world yaw), pelvis at `height` (m)."""
+    velocity = _finite("velocity", velocity, -MAX_SPEED, MAX_SPEED)
+    heading = _finite("heading", heading)
+    direction = heading if direction is None else _finite("direction", direction)
+    height = STAND_HEIGHT if height is None else _finite("height", height, 0.3, 1.2)
+    n = int(round(_finite("seconds", seconds, 0.1, 600.0) * LIBRARY_FPS))
+    v = np.zeros((n, LAYOUT.size), np.float32)
+    sl = LAYOUT.slices
+    v[:, sl["root_z"]] = height
+    v[:, sl["root_rot"]] = R.quat_to_6d(R.yaw_quat(np.full(n, heading)))
+    v[:, sl["root_linvel"]] = [velocity * math.cos(direction), velocity * math.sin(direction), 0.0]
+    label = f"joystick(v={velocity:.2f}, heading={heading:.2f}, height={height:.2f})"
+    return Directive(v, preset("root"), LIBRARY_FPS, label)
+
+
+def idle(seconds: float = DEFAULT_SECONDS) -> Directive:
+    return dataclasses.replace(joystick(0.0, 0.0, seconds=seconds), label="idle", mask=preset("root") & ~LAYOUT.field_mask("root_rot"))
+
+
+def combine(upper: Directive, lower: Directive) -> Directive:
+    """The upper body from one directive, the root and lower body from another (paper's 'combine')."""
+    for arg, d in (("upper", upper), ("lower", lower)):
+        if not isinstance(d, Directive):
+            raise DirectiveError(f"argument '{arg}' must be a directive, got {type(d).__name__}")
+    n = max(upper.length, lower.length)
+    up, lo = _hold(upper, n), _hold(lower, n)
+    upper_dims = LAYOUT.body_mask(tuple(b for b in UPPER_BODY if b != "pelvis"))
+    root_dims = LAYOUT.channel_mask("root")
+    lower_dims = LAYOUT.body_mask(LOWER_BODY) | root_dims
+    # The upper part contributes only frame-free channels (joint angles, q^l): its root and global
+    # positions belong to another trajectory.
+    take_up = upper_dims & ~LAYOUT.field_mask("global_pos")
+    values = np.where(take_up, up.values, lo.values)
+    mask = (take_up & up.mask) | (lower_dims & lo.mask)
+    frame = lower.frame
+    return Directive(values, mask, LIBRARY_FPS, f"combine({upper.label} | {lower.label})", frame=frame)
+
+
+def _hold(d: Directive, n: int) -> Directive:
+    """Extend a directive to n steps by holding its last step."""
+    if d.length >= n:
+        return d.slice(0, n)
+    pad = np.repeat(d.values[-1:], n - d.length, 0)
+    return dataclasses.replace(d, values=np.concatenate([d.values, pad]), qpos=None, qvel=None)
+
+
+REGISTRY = {"clip": clip, "joystick": joystick, "idle": idle, "combine": combine}

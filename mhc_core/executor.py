@@ -1,0 +1,178 @@
+"""The MHC as an abstract-action executor: reset a humanoid, execute(directive, duration), read
+its state, events and trajectory. Batched for planners: N independent humanoids in one env.
+
+Implements mhc_core.executor_api.Executor (for n == 1) with the trained controller in MuJoCo.
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from mhc_core import paths
+from mhc_core import rotations as R
+from mhc_core.directives.directive import Directive, DirectiveError
+from mhc_core.directives.episodes import place
+from mhc_core.directives.layout import LAYOUT
+from mhc_core.executor_api import HumanoidState, StepResult
+from mhc_core.motion.library import load_library
+from mhc_core.sim.env import MHCEnv
+from mhc_core.sim.fallen import FallenPool
+
+SHIPPED_CHECKPOINT = paths.REPO_ROOT / "checkpoints" / "mhc_policy.pt"
+
+
+@dataclass
+class Trajectory:
+    """What one humanoid did: per control step qpos, root, heading, the active directive label."""
+
+    dt: float
+    qpos: list = field(default_factory=list)
+    labels: list = field(default_factory=list)
+    events: list = field(default_factory=list)  # (time, event)
+    markers: list = field(default_factory=list)  # goal positions to draw
+
+    @property
+    def root(self) -> np.ndarray:
+        return np.array([q[:3] for q in self.qpos])
+
+    def save(self, path: str | Path) -> Path:
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        np.savez_compressed(path, dt=self.dt, qpos=np.array(self.qpos), labels=np.array(self.labels),
+                            events=json.dumps(self.events), markers=np.array(self.markers, float).reshape(-1, 3))
+        return path
+
+    @classmethod
+    def load(cls, path: str | Path) -> "Trajectory":
+        with np.load(path) as z:
+            return cls(float(z["dt"]), list(z["qpos"]), list(z["labels"]), json.loads(str(z["events"])),
+                       [list(m) for m in z["markers"]])
+
+
+class MHCExecutor:
+    def __init__(self, checkpoint: str | Path | None = None, n: int = 1, seed: int = 0, record: bool = True,
+                 max_directive_seconds: float = 30.0):
+        from mhc_core.training.checkpoint import load_policy
+
+        self.model, env_cfg, self.meta = load_policy(checkpoint or SHIPPED_CHECKPOINT)
+        episode = dataclasses.replace(env_cfg.episode, length=int(max_directive_seconds * env_cfg.physics.control_hz))
+        cfg = dataclasses.replace(env_cfg, n_envs=n, auto_reset=False, terminate_on_fall=False, episode=episode,
+                                  compute_rewards=False,
+                                  fallen_init_prob=0.0, bank_size=1, seed=seed, clips=None,
+                                  nthread=1 if n < 16 else env_cfg.nthread)
+        self.env = MHCEnv(cfg, library=load_library())
+        self.n, self.seed, self.record = n, seed, record
+        self.control_dt = cfg.physics.control_dt
+        self.rng = np.random.default_rng(seed)
+        self._step = np.zeros(n, np.int64)
+        self._time = np.zeros(n)
+        self._was_fallen = np.zeros(n, bool)
+        self.trajectories = [Trajectory(self.control_dt) for _ in range(n)]
+        self.pool = FallenPool.get(self.env.model, cfg.physics)
+        self.reset_batch()
+
+    def close(self) -> None:
+        self.env.close()
+
+    # -- reset -----------------------------------------------------------------------------
+    def _pose(self, pose: str | None, position, heading: float):
+        """qpos, qvel for a named start: 'Clip' or 'Clip@frame' (a clip frame), 'fallen', or standing."""
+        lib = self.env.lib
+        if pose == "fallen":
+            q, v = self.pool.sample(self.rng, position)
+            return q, v
+        name, _, frame = (pose or "Idle_Ready").partition("@")
+        f = lib.features[lib.index(name)]
+        k = int(frame or 0)
+        q, v = f.qpos[k].copy(), f.qvel[k].copy()
+        yaw = heading - float(R.heading(R.from_wxyz(q[3:7])))
+        q[3:7] = R.to_wxyz(R.quat_mul(R.yaw_quat(yaw), R.from_wxyz(q[3:7])))
+        c, s = np.cos(yaw), np.sin(yaw)
+        v[:2] = [c * v[0] - s * v[1], s * v[0] + c * v[1]]
+        q[:2] = position
+        return q, v
+
+    def reset_batch(self, positions=None, headings=None, poses=None, seed: int | None = None) -> list[HumanoidState]:
+        if seed is not None:
+            self.rng = np.random.default_rng(seed)
+        n = self.n
+        positions = np.zeros((n, 2)) if positions is None else np.asarray(positions, float).reshape(n, 2)
+        headings = np.zeros(n) if headings is None else np.asarray(headings, float).reshape(n)
+        poses = [None] * n if poses is None else list(poses)
+        qv = [self._pose(poses[i], positions[i], headings[i]) for i in range(n)]
+        self.env.place(np.arange(n), np.stack([q for q, _ in qv]), np.stack([v for _, v in qv]))
+        self._active = [None] * n  # the directive as anchored in the world
+        self._given = [None] * n  # the object the caller passed, to recognise a continuation
+        self._time[:] = 0
+        self._was_fallen = self.env.is_fallen(self.env.state)
+        self.trajectories = [Trajectory(self.control_dt, qpos=[self.env.state.qpos[i].copy()], labels=[""])
+                             for i in range(n)]
+        return [self.state(i) for i in range(n)]
+
+    def reset(self, seed: int | None = None, position=(0.0, 0.0), heading: float = 0.0,
+              pose: str | None = None) -> HumanoidState:
+        return self.reset_batch([position] * self.n, [heading] * self.n, [pose] * self.n, seed)[0]
+
+    # -- execution -------------------------------------------------------------------------
+    def _start(self, i: int, d: Directive) -> None:
+        if not isinstance(d, Directive):
+            raise DirectiveError(f"execute() needs a Directive, got {type(d).__name__}")
+        if d.frame == "humanoid":  # anchor at the humanoid's own position and heading
+            s = self.env.state
+            d0 = d.values[0]
+            yaw_clip = float(np.arctan2(d0[LAYOUT.slices["root_rot"]][1], d0[LAYOUT.slices["root_rot"]][0]))
+            yaw_now = float(R.heading(s.body_rot[i, 0]))
+            d = place(d, yaw_now - yaw_clip, s.body_pos[i, 0, :2])
+        self.env.set_directive(i, d)
+        self._active[i] = d
+        self._step[i] = 0
+
+    def execute_batch(self, directives: list[Directive], duration: float) -> list[StepResult]:
+        """Each humanoid follows its directive for `duration` s. Passing the same directive object
+        again continues it where it was; a new object starts it from its first step."""
+        if len(directives) != self.n:
+            raise ValueError(f"execute_batch needs {self.n} directives, got {len(directives)}")
+        for i, d in enumerate(directives):
+            if d is not self._given[i]:
+                self._start(i, d)
+                self._given[i] = d
+        steps = max(1, int(round(duration / self.control_dt)))
+        events = [set() for _ in range(self.n)]
+        from mhc_core.evaluation.rollout import policy_actions
+
+        obs = self.env.observe()
+        for _ in range(steps):
+            obs = self.env.step(policy_actions(self.model, obs)).obs
+            self._step += 1
+            self._time += self.control_dt
+            fallen = self.env.is_fallen(self.env.state)
+            for i in range(self.n):
+                if self._step[i] == self.env.length[i] and self._active[i] is not None:
+                    events[i].add("clip_finished")
+                if fallen[i] and not self._was_fallen[i]:
+                    events[i].add("fallen")
+                if self._was_fallen[i] and not fallen[i]:
+                    events[i].add("got_up")
+                if self.record:
+                    tr = self.trajectories[i]
+                    tr.qpos.append(self.env.state.qpos[i].copy())
+                    tr.labels.append(self._active[i].label if self._active[i] is not None else "")
+            self._was_fallen = fallen
+        for i in range(self.n):
+            self.trajectories[i].events += [(round(float(self._time[i]), 4), e) for e in sorted(events[i])]
+        return [StepResult(self.state(i), frozenset(events[i])) for i in range(self.n)]
+
+    def execute(self, directive: Directive, duration: float) -> StepResult:
+        return self.execute_batch([directive] * self.n, duration)[0]
+
+    # -- state -----------------------------------------------------------------------------
+    def state(self, i: int = 0) -> HumanoidState:
+        s = self.env.state
+        return HumanoidState(
+            time=float(self._time[i]), root_pos=s.body_pos[i, 0].copy(), heading=float(R.heading(s.body_rot[i, 0])),
+            root_vel=s.qvel[i, :3].copy(), fallen=bool(self.env.is_fallen(s)[i]), body_pos=s.body_pos[i].copy(),
+            qpos=s.qpos[i].copy(), qvel=s.qvel[i].copy())

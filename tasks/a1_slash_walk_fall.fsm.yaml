@@ -1,0 +1,56 @@
+# Figure 8A(1): walk to the goal while slashing, then fall down and get up.
+# The lower body follows the joystick toward the goal while the upper body plays sword
+# slashes, alternating right and left; at the goal the humanoid falls and gets back up.
+name: a1_slash_walk_fall
+description: Walk to the goal while slashing, then fall down and get up.
+parameters:
+  goal: [5.0, 0.0]
+  walk_speed: 1.0
+  arrive_radius: 0.6
+variables:
+  slashes: 0
+tick: 0.1
+timeout: 45.0
+initial: slash_right
+states:
+  slash_right:
+    directive:
+      combine:
+        upper: {clip: {name: Atk_SlashRight}}
+        lower: {joystick: {velocity: walk_speed, heading: "heading_to(goal)"}}
+    on_exit:
+      - set: {slashes: "slashes + 1"}
+    transitions:
+      - {to: fall, guard: "distance_to(goal) < arrive_radius"}
+      - {to: slash_left, guard: clip_finished}
+  slash_left:
+    directive:
+      combine:
+        upper: {clip: {name: Atk_SlashLeft}}
+        lower: {joystick: {velocity: walk_speed, heading: "heading_to(goal)"}}
+    on_exit:
+      - set: {slashes: "slashes + 1"}
+    transitions:
+      - {to: fall, guard: "distance_to(goal) < arrive_radius"}
+      - {to: slash_right, guard: clip_finished}
+  fall:
+    on_entry:
+      - log: "reached the goal after {slashes} slashes at t={time}; falling"
+    directive: {clip: {name: Fall_Backward}}
+    transitions:
+      - {to: get_up, guard: fallen}
+    timeout: 5.0            # the fall clip should have put it down by then
+    on_timeout: failed
+  get_up:
+    directive: idle         # MHC recovers by itself once down
+    transitions:
+      - {to: standing, guard: "got_up or (not fallen and time_in_state > 0.5)"}
+    timeout: 10.0
+    on_timeout: failed
+  standing:
+    on_entry:
+      - log: "back on its feet at t={time}"
+    final: true
+    success: true
+  failed:
+    final: true

@@ -1,0 +1,96 @@
+"""The machines in tasks/: they validate against the real builder signatures and clip names,
+and do what they describe on the point-mass stand-in."""
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fsm.compiler import Catalog
+from fsm.io import load_file
+from fsm.runner import Runner
+from test_fsm_standins import REAL_CLIPS, REGISTRY, PointMassExecutor
+
+TASKS = Path(__file__).resolve().parent.parent / "tasks"
+REQUIRED = ["go_to_location", "a1_slash_walk_fall", "a2_crouch_walk_backwards",
+            "patrol_taunt", "run_stop_slash"]
+
+needs_dataset = pytest.mark.skipif(not REAL_CLIPS, reason="motion dataset not on this machine")
+REAL = Catalog(registry=REGISTRY, clips=REAL_CLIPS)
+
+
+def run(task, seed=0, **overrides):
+    machine = load_file(TASKS / f"{task}.fsm.yaml", REAL)
+    executor = PointMassExecutor()
+    return Runner(machine, executor, REAL).run_episode(seed, overrides), executor
+
+
+def states_visited(record):
+    return [t.target for t in record.transitions if t.machine == record.machine]
+
+
+def test_the_required_tasks_exist():
+    present = {p.name[: -len(".fsm.yaml")] for p in TASKS.glob("*.fsm.yaml")}
+    assert set(REQUIRED) <= present
+
+
+@needs_dataset
+@pytest.mark.parametrize("task", sorted(p.name for p in TASKS.glob("*.fsm.yaml")))
+def test_tasks_validate_against_real_signatures_and_clips(task):
+    machine = load_file(TASKS / task, REAL)
+    assert machine.states and machine.initial in machine.states
+
+
+@needs_dataset
+def test_go_to_location_stops_within_half_a_metre():
+    record, _ = run("go_to_location", goal=[-3.0, 2.0])
+    end = np.array(record.trajectory.position[-1][:2])
+    assert record.success and np.linalg.norm(end - [-3.0, 2.0]) < 0.5
+
+
+@needs_dataset
+def test_a1_slashes_while_walking_then_falls_and_gets_up():
+    record, executor = run("a1_slash_walk_fall")
+    assert record.success
+    visited = states_visited(record)
+    assert visited[-3:] == ["fall", "get_up", "standing"]
+    assert {"slash_right", "slash_left"} <= set(visited[:-3])
+    walking = [d for d in executor.directives if d.kind == "combine"]
+    assert {d.args["upper"].args["name"] for d in walking} == {
+        "RL_Avatar_Atk_SlashRight_Motion", "RL_Avatar_Atk_SlashLeft_Motion"}
+    assert all(d.args["lower"].args["velocity"] == 1.0 for d in walking)
+    assert "slashes" in record.messages[0]["message"]
+
+
+@needs_dataset
+def test_a2_crouch_walks_toward_the_goal_facing_away():
+    record, executor = run("a2_crouch_walk_backwards")
+    assert record.success
+    for directive in executor.directives:
+        lower, upper = directive.args["lower"].args, directive.args["upper"].args
+        assert lower["height"] == 0.55 and upper["name"] == "RL_Avatar_Standoff_Swing_Motion"
+        # facing is the travel direction turned around
+        assert math.cos(lower["heading"] - lower["direction"]) == pytest.approx(-1.0)
+    assert np.linalg.norm(np.array(record.trajectory.position[-1][:2]) - [4.0, 2.0]) < 0.6
+
+
+@needs_dataset
+def test_run_stop_slash_stops_short_then_slashes():
+    record, executor = run("run_stop_slash")
+    assert record.success and states_visited(record) == ["run", "stop", "slash", "done"]
+    goal = np.array([6.0, -2.0])
+    slash_at = record.trajectory.position[-1][:2]
+    assert 1.0 < np.linalg.norm(goal - slash_at) < 1.5
+    assert max(d.args["velocity"] for d in executor.directives if d.kind == "joystick") == 3.0
+
+
+@needs_dataset
+def test_patrol_taunts_at_every_waypoint():
+    record, _ = run("patrol_taunt")
+    assert record.success
+    assert [t for t in states_visited(record) if t.startswith("taunt")] == [
+        "taunt_a", "taunt_b", "taunt_c"]
+    assert [m["message"].split(" at ")[0] for m in record.messages] == [
+        "taunt 1", "taunt 2", "taunt 3"]
+    legs = {t.machine for t in record.transitions if "/" in t.machine}
+    assert legs == {"patrol_taunt/leg_a", "patrol_taunt/leg_b", "patrol_taunt/leg_c"}
