@@ -145,6 +145,17 @@ def joint_ranges(write):
     click.echo(text)
 
 
+@main.command()
+@click.argument("csvs", nargs=-1, type=click.Path(exists=True, dir_okay=False), required=True)
+@click.option("--out", type=click.Path(dir_okay=False), required=True)
+@click.option("--x", "x_axis", type=click.Choice(["wall_s", "samples"]), default="wall_s")
+def curves(csvs, out, x_axis):
+    """Plot training learning curves (progress.csv files) side by side into one PNG."""
+    from mhc_core.training.curves import plot_curves
+
+    click.echo(f"wrote {plot_curves([Path(c) for c in csvs], Path(out), x_axis)}")
+
+
 if __name__ == "__main__":
     main()
 

@@ -120,3 +120,43 @@ def episode_video_hook(executor, frame_step: int = 2, cfg: RenderConfig = Render
         return render_video(executor.env.model, qpos, out, dataclasses.replace(cfg, fps=1 / dt),
                             caption=caption, markers=lambda t: markers)
     return hook
+
+
+def plot_topdown(trajectories: Sequence, out: str | Path, goals: Sequence[Sequence[float]] = (),
+                 title: str = "") -> Path:
+    """Top-down pelvis paths (executor Trajectory records), start dots, goal markers."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(5, 5))
+    for i, tr in enumerate(trajectories):
+        root = tr.root
+        ax.plot(root[:, 0], root[:, 1], lw=1.2, label=f"humanoid {i}" if len(trajectories) > 1 else None)
+        ax.plot(root[0, 0], root[0, 1], "o", color="k", ms=4)
+        for t, event in tr.events:
+            k = min(int(round(t / tr.dt)), len(root) - 1)
+            ax.annotate(event, root[k, :2], fontsize=7)
+    for g in goals:
+        ax.plot(g[0], g[1], "*", color="tab:red", ms=14)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(title, fontsize=9)
+    ax.grid(alpha=0.3)
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return out
+
+
+def render_trajectory(model: mujoco.MjModel, trajectory, out: str | Path, cfg: RenderConfig = RenderConfig(),
+                      goals: Sequence[Sequence[float]] = ()) -> Path:
+    """An executor Trajectory to mp4, captioned with the active directive."""
+    labels = trajectory.labels
+    markers = [Marker(tuple(g)) for g in goals]
+    return render_video(model, np.array(trajectory.qpos), out, dataclasses.replace(cfg, fps=1 / trajectory.dt),
+                        caption=lambda t: f"t={t * trajectory.dt:5.1f}s  {labels[t][:70]}",
+                        markers=lambda t: markers)

@@ -104,3 +104,8 @@ def _hold(d: Directive, n: int) -> Directive:
 
 
 REGISTRY = {"clip": clip, "joystick": joystick, "idle": idle, "combine": combine}
+
+# The other modalities (VR, video keypoints, text-to-motion) live in their own package.
+from mhc_core.directives.modalities import keypoints, kinematic_motion, vr, vr_stream  # noqa: E402
+
+REGISTRY.update({"vr": vr, "vr_stream": vr_stream, "keypoints": keypoints, "kinematic_motion": kinematic_motion})

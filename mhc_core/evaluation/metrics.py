@@ -63,3 +63,52 @@ def episode_metrics(sim_pos, ref_pos, dt: float, joints=None, fail_threshold: fl
         root_vel_error=vel,
         jitter=jitter(sim_pos, dt),
     )
+
+
+# -- which joints a directive selects ---------------------------------------------------------
+def selected_bodies(mask: np.ndarray, parents) -> np.ndarray:
+    """Indices of the bodies whose position the directive determines, i.e. "the joints the
+    directive selects" of E_mpjpe: a body counts when its position is given (local or global
+    channel), or when the root orientation and the rotations of all its ancestors are given (its
+    root-relative position then follows by forward kinematics: the proprioception mask)."""
+    from mhc_core.directives.layout import LAYOUT
+    from mhc_core.skeleton import BODY_NAMES, DOF_SLICES, JOINT_BODIES
+
+    mask = np.asarray(mask, bool)
+    sl = LAYOUT.slices
+    n = len(BODY_NAMES)
+    pos = np.zeros(n, bool)
+    for f in ("local_pos", "global_pos"):
+        pos |= mask[sl[f]].reshape(n, 3).all(axis=1)
+    # rotation of each body known? (the pelvis: root orientation; hinge-free bodies: fixed to parent)
+    rot_given = np.ones(n, bool)
+    rot_given[0] = mask[sl["root_rot"]].all()
+    jr = mask[sl["joint_rot"]].reshape(len(JOINT_BODIES), 6).all(axis=1)
+    dof = mask[sl["dof"]]
+    for k, (body, _) in enumerate(JOINT_BODIES):
+        i = BODY_NAMES.index(body)
+        rot_given[i] = jr[k] or bool(dof[DOF_SLICES[body]].all())
+    chain = np.zeros(n, bool)  # every ancestor's rotation known
+    for i in range(n):  # parents come before children
+        p = parents[i]
+        chain[i] = True if p < 0 else (chain[p] and rot_given[p])
+    # the root itself: its root-relative error is zero by definition; count it when anything is known
+    chain[0] = chain[0] and rot_given[0]
+    return np.flatnonzero(pos | chain)
+
+
+def summarize(rows: list[EpisodeMetrics]) -> dict:
+    """Suite-level numbers: means over episodes (MPJPE also over successful episodes only)."""
+    if not rows:
+        return {"episodes": 0}
+    ok = [r for r in rows if r.success]
+    return {
+        "episodes": len(rows),
+        "mpjpe_mm": float(np.mean([r.mpjpe_mm for r in rows])),
+        "success": float(np.mean([r.success for r in rows])),
+        "mpjpe_mm_successful": float(np.mean([r.mpjpe_mm for r in ok])) if ok else None,
+        "global_mm": float(np.mean([r.global_mm for r in rows])),
+        "root_vel_error": float(np.mean([r.root_vel_error for r in rows])),
+        "jitter": float(np.mean([r.jitter for r in rows])),
+        "failed_fraction": float(np.mean([r.failed_fraction for r in rows])),
+    }

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 import torch
@@ -24,8 +25,10 @@ def policy_actions(model, obs: np.ndarray) -> np.ndarray:
 
 
 def run_directives(env: MHCEnv, model, directives: list[Directive], steps: int,
-                   init: list[tuple[np.ndarray, np.ndarray]] | None = None) -> Recording:
-    """Each humanoid i follows directives[i] from its first frame (or from init[i])."""
+                   init: list[tuple[np.ndarray, np.ndarray]] | None = None, *,
+                   on_step: Callable[[int], None] | None = None) -> Recording:
+    """Each humanoid i follows directives[i] from its first frame (or from init[i]).
+    `on_step(k)`, if given, is called after each step k = 1..steps (progress bars)."""
     n = len(directives)
     assert n == env.n and not env.cfg.auto_reset
     for i, d in enumerate(directives):
@@ -35,10 +38,12 @@ def run_directives(env: MHCEnv, model, directives: list[Directive], steps: int,
     env.place(np.arange(n), q0, v0)
     rec = [_snapshot(env)]
     obs = env.observe()
-    for _ in range(steps):
+    for k in range(steps):
         out = env.step(policy_actions(model, obs))
         obs = out.obs
         rec.append(_snapshot(env))
+        if on_step is not None:
+            on_step(k + 1)
     return Recording(*(np.stack([r[k] for r in rec]) for k in range(4)))
 
 

@@ -1,0 +1,129 @@
+import numpy as np
+import pytest
+
+from mhc_core.directives.builders import REGISTRY, clip, combine, idle, joystick
+from mhc_core.directives.directive import DirectiveError
+from mhc_core.directives.layout import LAYOUT
+from mhc_core.executor import MHCExecutor, Trajectory
+from mhc_core.sim.env import EnvConfig
+from mhc_core.training.checkpoint import save_policy
+from mhc_core.training.networks import ActorCritic, NetworkConfig
+
+
+@pytest.fixture(scope="module")
+def policy_file(tmp_path_factory):
+    """An untrained policy: the executor's mechanics do not depend on how well it tracks."""
+    cfg = EnvConfig()
+    path = tmp_path_factory.mktemp("policy") / "policy.pt"
+    torch_model = ActorCritic(cfg.obs_size, 31, NetworkConfig(encoder=(32,), actor=(32,), critic=(32,)))
+    save_policy(torch_model, cfg, path)
+    return path
+
+
+@pytest.fixture
+def ex(policy_file):
+    e = MHCExecutor(policy_file, n=1, seed=3)
+    yield e
+    e.close()
+
+
+def test_reset_places_the_humanoid(ex):
+    s = ex.reset(position=(1.0, -2.0), heading=0.7)
+    assert np.allclose(s.root_pos[:2], [1.0, -2.0]) and s.heading == pytest.approx(0.7)
+    assert s.time == 0.0 and not s.fallen
+    assert ex.reset(pose="fallen").fallen
+
+
+def test_execute_advances_time_and_records(ex):
+    ex.reset()
+    r = ex.execute(joystick(0.5, heading=0.0), 1.0)
+    assert r.state.time == pytest.approx(1.0)
+    tr = ex.trajectories[0]
+    assert len(tr.qpos) == 31 and tr.labels[-1].startswith("joystick")
+
+
+def test_same_directive_object_continues_new_one_restarts(ex):
+    ex.reset()
+    d = clip("Atk_SlashRight")
+    ex.execute(d, 0.5)
+    assert ex.env.t[0] == 15
+    ex.execute(d, 0.5)
+    assert ex.env.t[0] == 30
+    ex.execute(clip("Atk_SlashRight"), 0.1)
+    assert ex.env.t[0] == 3
+
+
+def test_clip_is_anchored_at_the_humanoid(ex):
+    s = ex.reset(position=(4.0, 1.0), heading=2.0)
+    ex.execute(clip("WalkForward01"), 1 / 30)
+    start = ex.env.values[0, 0, LAYOUT.slices["root_xy"]]
+    assert np.allclose(start, s.root_pos[:2], atol=1e-4)
+    r6 = ex.env.values[0, 0, LAYOUT.slices["root_rot"]]
+    assert np.arctan2(r6[1], r6[0]) == pytest.approx(s.heading, abs=1e-3)
+
+
+def test_clip_finished_event(ex):
+    ex.reset()
+    short = clip("Atk_SlashRight", start=1.5)
+    r = ex.execute(short, short.duration + 0.2)
+    assert "clip_finished" in r.events
+
+
+def test_events_match_the_fallen_flag(ex):
+    ex.reset()
+    seen_fallen = False
+    for _ in range(30):
+        r = ex.execute(idle(), 0.1)
+        if "fallen" in r.events:
+            assert r.state.fallen or seen_fallen is False
+            seen_fallen = True
+        if r.state.fallen:
+            assert seen_fallen, "fell without a 'fallen' event"
+
+
+def test_seeded_runs_are_identical(policy_file):
+    def run():
+        e = MHCExecutor(policy_file, n=1, seed=11)
+        e.reset(pose="fallen")
+        e.execute(combine(clip("Atk_SlashRight"), joystick(0.5, 0.3)), 1.0)
+        q = np.array(e.trajectories[0].qpos)
+        e.close()
+        return q
+
+    assert np.array_equal(run(), run())
+
+
+def test_batched_execution_is_independent(policy_file):
+    e = MHCExecutor(policy_file, n=3, seed=0)
+    e.reset_batch(positions=[(0, 0), (5, 0), (0, 5)], headings=[0, 1, 2])
+    out = e.execute_batch([joystick(0.5, 0.0), idle(), clip("Atk_SlashRight")], 0.5)
+    assert [o.state.time for o in out] == [pytest.approx(0.5)] * 3
+    assert np.allclose(out[1].state.root_pos[:2], [5, 0], atol=0.5)
+    with pytest.raises(ValueError, match="needs 3 directives"):
+        e.execute_batch([idle()], 0.1)
+    e.close()
+
+
+def test_trajectory_saves_plots_and_renders(ex, tmp_path):
+    from mhc_core.render import RenderConfig, plot_topdown, render_trajectory
+
+    ex.reset()
+    ex.execute(joystick(1.0, heading=0.0), 0.3)
+    tr = ex.trajectories[0]
+    back = Trajectory.load(tr.save(tmp_path / "t.npz"))
+    assert np.array_equal(np.array(back.qpos), np.array(tr.qpos)) and back.labels == tr.labels
+    assert plot_topdown([tr], tmp_path / "top.png", goals=[(2, 0)]).stat().st_size > 1000
+    video = render_trajectory(ex.env.model, tr, tmp_path / "t.mp4", RenderConfig(width=160, height=120))
+    assert video.stat().st_size > 1000
+
+
+def test_builders_validate_their_input():
+    with pytest.raises(DirectiveError, match="'velocity'.*outside"):
+        joystick(velocity=40.0)
+    with pytest.raises(DirectiveError, match="'heading' must be finite"):
+        joystick(heading=float("nan"))
+    with pytest.raises(DirectiveError, match="unknown clip 'Atk_Nope'"):
+        clip("Atk_Nope")
+    with pytest.raises(DirectiveError, match="'upper' must be a directive"):
+        combine("slash", joystick())
+    assert set(REGISTRY) >= {"clip", "joystick", "idle", "combine"}
