@@ -206,7 +206,8 @@ class MHCEnv:
 
         obs = self.observe()
         final_obs = obs
-        info = {"track": track, "terms": terms, "energy": energy, "fallen": fallen, "blowups": self.blowups}
+        info = {"track": track, "terms": terms, "energy": energy, "fallen": fallen, "blowups": self.blowups,
+                "pre_reset_state": s}  # the BodyState before any auto-reset (style reward)
         done = terminated | truncated
         if self.cfg.auto_reset and done.any():
             ids = np.flatnonzero(done)

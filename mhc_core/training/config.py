@@ -6,6 +6,7 @@ from dataclasses import dataclass
 from mhc_core.sim.env import EnvConfig
 from mhc_core.training.networks import NetworkConfig
 from mhc_core.training.ppo import PPOConfig
+from mhc_core.training.style import StyleConfig
 
 
 @dataclass(frozen=True)
@@ -28,3 +29,4 @@ class TrainConfig:
     network: NetworkConfig = NetworkConfig()
     ppo: PPOConfig = PPOConfig()
     run: RunConfig = RunConfig()
+    style: StyleConfig = StyleConfig()  # off by default: r = w_track r_track - energy

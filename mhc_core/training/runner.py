@@ -22,8 +22,9 @@ from mhc_core.training.config import TrainConfig
 from mhc_core.training.networks import ActorCritic
 from mhc_core.training.ppo import ppo_update
 from mhc_core.training.storage import RolloutStorage
+from mhc_core.training.style import StyleReward
 
-CSV_FIELDS = ("iteration", "samples", "wall_s", "samples_per_s", "reward", "track", "episode_length",
+CSV_FIELDS = ("iteration", "samples", "wall_s", "samples_per_s", "reward", "track", "style", "episode_length",
               "fall_rate", "approx_kl", "value_loss", "eval_success", "eval_mpjpe_mm", "blowups")
 
 
@@ -37,12 +38,14 @@ class Trainer:
         self.model = ActorCritic(cfg.env.obs_size, self.env.model.nu, cfg.network)
         self.opt = torch.optim.Adam(self.model.parameters(), lr=cfg.ppo.lr)
         self.generator = torch.Generator().manual_seed(cfg.run.seed)
+        self.style = StyleReward(cfg.style, self.env.lib, self.env.n, seed=cfg.run.seed)
         self.storage = RolloutStorage(cfg.ppo.steps_per_env, self.env.n, cfg.env.obs_size, self.env.model.nu)
         self.quick_eval = QuickEval(cfg.env, cfg.run.eval_clips, cfg.run.eval_steps)
         self.iteration, self.samples, self.wall = 0, 0, 0.0
         self.best_success = -1.0
         self._tb = None
         self.obs = self.env.reset()
+        self.style.reset(self.env.state)
         if resume and (self.run_dir / "resume.pt").is_file():
             self._load_resume()
         (self.run_dir / "config.json").write_text(json.dumps(dataclasses.asdict(cfg), indent=2))
@@ -52,7 +55,7 @@ class Trainer:
         atomic_save({"model": self.model.state_dict(), "opt": self.opt.state_dict(), "env": self.env.get_state(),
                      "torch_rng": torch.get_rng_state(), "generator": self.generator.get_state(),
                      "iteration": self.iteration, "samples": self.samples, "wall": self.wall,
-                     "best_success": self.best_success}, self.run_dir / "resume.pt")
+                     "best_success": self.best_success, "style": self.style.state_dict()}, self.run_dir / "resume.pt")
 
     def _load_resume(self) -> None:
         ck = torch.load(self.run_dir / "resume.pt", map_location="cpu", weights_only=False)
@@ -63,6 +66,8 @@ class Trainer:
         self.generator.set_state(ck["generator"])
         self.iteration, self.samples, self.wall = ck["iteration"], ck["samples"], ck["wall"]
         self.best_success = ck["best_success"]
+        if "style" in ck:
+            self.style.load_state_dict(ck["style"])
         self.obs = self.env.observe()
 
     def _log(self, row: dict) -> None:
@@ -85,7 +90,7 @@ class Trainer:
     # -- one iteration ---------------------------------------------------------------------
     def collect(self) -> dict:
         cfg, env, model = self.cfg, self.env, self.model
-        ep_len, falls, episodes, track = [], 0, 0, []
+        ep_len, falls, episodes, track, style = [], 0, 0, [], []
         obs = torch.from_numpy(self.obs)
         for _ in range(cfg.ppo.steps_per_env):
             with torch.no_grad():
@@ -95,6 +100,10 @@ class Trainer:
                 value = model.value(obs)
             out = env.step(action.numpy())
             reward = torch.from_numpy(out.reward)
+            if self.style.enabled:  # r = w_track r_track - energy (the env's) + w_style r_style
+                r_style = self.style.step(env.state, out.terminated | out.truncated, out.info.get("pre_reset_state"))
+                reward = reward + env.cfg.rewards.w_style * torch.from_numpy(r_style)
+                style.append(r_style.mean())
             if out.truncated.any():  # the directive ended, not the task: bootstrap its value
                 with torch.no_grad():
                     final_v = model.value(torch.from_numpy(out.final_obs[out.truncated]))
@@ -112,7 +121,7 @@ class Trainer:
             last_v = model.value(obs)
         model.norm.update(self.storage.obs.reshape(-1, self.storage.obs.shape[-1]))
         self.storage.compute_gae(last_v, cfg.ppo.gamma, cfg.ppo.lam)
-        return {"reward": float(self.storage.rewards.mean()), "track": float(np.mean(track)),
+        return {"reward": float(self.storage.rewards.mean()), "track": float(np.mean(track)), "style": float(np.mean(style)) if style else "",
                 "episode_length": float(np.mean(ep_len)) if ep_len else "", "fall_rate": falls / max(episodes, 1)}
 
     def train(self, progress: bool = True) -> Path:
@@ -124,6 +133,7 @@ class Trainer:
             t0 = time.time()
             row = self.collect()
             row.update(ppo_update(self.model, self.opt, self.storage, cfg.ppo, self.generator))
+            row.update(self.style.update())
             self.iteration += 1
             self.samples += per_iter
             self.wall += time.time() - t0

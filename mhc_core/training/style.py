@@ -91,7 +91,8 @@ def frame_features(root_pos, root_rot, root_linvel, root_angvel, dof, dof_vel, k
 
 def reference_frame_features(f: MotionFeatures) -> np.ndarray:
     """Features of every frame of a clip (T, FEATURE_SIZE)."""
-    return frame_features(f.root_pos, f.root_rot, f.root_linvel, f.root_angvel, f.dof, f.dof_vel, f.body_pos[:, KEY_IDS])
+    return frame_features(f.root_pos, f.root_rot, f.root_linvel, f.root_angvel, f.dof, f.dof_vel,
+                          f.body_pos[:, KEY_IDS])
 
 
 def sim_frame_features(s, ids: np.ndarray | None = None) -> np.ndarray:
@@ -261,8 +262,10 @@ class StyleDiscriminators(nn.Module):
             idx = np.asarray(idx, np.int64)
             self.register_buffer(f"idx_{p}", torch.from_numpy(idx.copy()))
             self._cols[p] = None if np.array_equal(idx, np.arange(FEATURE_SIZE)) else idx
-        self.register_buffer("mean", torch.as_tensor(mean if mean is not None else np.zeros(FEATURE_SIZE), dtype=torch.float32))
-        self.register_buffer("std", torch.as_tensor(std if std is not None else np.ones(FEATURE_SIZE), dtype=torch.float32))
+        mean = np.zeros(FEATURE_SIZE) if mean is None else mean
+        std = np.ones(FEATURE_SIZE) if std is None else std
+        self.register_buffer("mean", torch.as_tensor(mean, dtype=torch.float32))
+        self.register_buffer("std", torch.as_tensor(std, dtype=torch.float32))
         with torch.random.fork_rng(devices=[]):  # leave the caller's torch RNG (policy init) alone
             torch.manual_seed(seed)
             self.nets = nn.ModuleDict({p: PartDiscriminator(cfg.window * len(idx), cfg.hidden, cfg.bf16)
@@ -431,7 +434,8 @@ class StyleReward:
     def state_dict(self) -> dict:
         if not self.enabled:
             return {"enabled": False}
-        pending = np.concatenate(self._pending) if self._pending else np.zeros((0, self.cfg.window, FEATURE_SIZE), np.float32)
+        pending = np.concatenate(self._pending) if self._pending else \
+            np.zeros((0, self.cfg.window, FEATURE_SIZE), np.float32)
         return {"enabled": True, "disc": self.disc.full_state_dict(), "sampler": self.sampler.state_dict(),
                 "history": self.history.state_dict(), "pending": pending, "last": self._last.copy()}
 
