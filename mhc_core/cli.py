@@ -145,6 +145,45 @@ def joint_ranges(write):
     click.echo(text)
 
 
+@main.command("run-directive")
+@click.argument("spec")
+@click.option("--seconds", type=float, default=5.0, show_default=True)
+@click.option("--out", type=click.Path(file_okay=False), required=True)
+@click.option("--checkpoint", type=click.Path(exists=True, dir_okay=False), default=None)
+@click.option("--pose", default=None, help="start pose: CLIP[@FRAME] or 'fallen' (default: standing)")
+@click.option("--seed", type=int, default=0)
+@click.option("--video/--no-video", default=True)
+def run_directive(spec, seconds, out, checkpoint, pose, seed, video):
+    """Follow one directive SPEC (YAML, e.g. "joystick: {velocity: 1.0}") with the MHC; write
+    the video, the top-down plot, the trajectory and the numbers (metrics.json) under OUT."""
+    from mhc_core.directives.builders import REGISTRY
+    from mhc_core.directives.directive import DirectiveError
+    from mhc_core.directives.spec import build_directive, parse_spec
+    from mhc_core.evaluation.directive_metrics import directive_metrics
+    from mhc_core.executor import MHCExecutor
+    from mhc_core.render import plot_topdown, render_trajectory
+    from mhc_core.training.checkpoint import CheckpointError
+
+    try:
+        directive = build_directive(parse_spec(spec), REGISTRY)
+        ex = MHCExecutor(checkpoint, n=1, seed=seed, max_directive_seconds=max(seconds, directive.duration) + 1)
+    except (DirectiveError, CheckpointError) as exc:
+        raise click.ClickException(str(exc))
+    ex.reset(pose=pose)
+    ex.execute(directive, seconds)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    tr = ex.trajectories[0]
+    tr.save(out / "trajectory.npz")
+    result = directive_metrics(ex, tr)
+    (out / "metrics.json").write_text(json.dumps(result, indent=2))
+    plot_topdown([tr], out / "path.png", title=directive.label)
+    if video:
+        render_trajectory(ex.env.model, tr, out / "video.mp4")
+    ex.close()
+    click.echo(json.dumps(result, indent=2))
+
+
 @main.command()
 @click.argument("csvs", nargs=-1, type=click.Path(exists=True, dir_okay=False), required=True)
 @click.option("--out", type=click.Path(dir_okay=False), required=True)

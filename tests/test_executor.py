@@ -127,3 +127,37 @@ def test_builders_validate_their_input():
     with pytest.raises(DirectiveError, match="'upper' must be a directive"):
         combine("slash", joystick())
     assert set(REGISTRY) >= {"clip", "joystick", "idle", "combine"}
+
+
+def test_run_directive_cli_writes_numbers_and_pictures(policy_file, tmp_path):
+    import json
+
+    from click.testing import CliRunner
+
+    from mhc_core.cli import main
+
+    spec = "combine: {upper: {clip: {name: Atk_SlashRight}}, lower: {joystick: {velocity: 0.5, heading: 0.3}}}"
+    r = CliRunner().invoke(main, ["run-directive", spec, "--seconds", "0.5", "--out", str(tmp_path),
+                                  "--checkpoint", str(policy_file), "--no-video"])
+    assert r.exit_code == 0, r.output
+    m = json.loads((tmp_path / "metrics.json").read_text())
+    assert m["seconds"] == pytest.approx(0.5) and "root_velocity_error_m_s" in m and "heading_error_rad" in m
+    assert (tmp_path / "path.png").is_file() and (tmp_path / "trajectory.npz").is_file()
+    bad = CliRunner().invoke(main, ["run-directive", "joystick: {speed: 1}", "--out", str(tmp_path),
+                                    "--checkpoint", str(policy_file)])
+    assert bad.exit_code != 0 and "unknown argument(s) ['speed']" in bad.output
+
+
+def test_combine_keeps_each_parts_channels():
+    from mhc_core.skeleton import LOWER_BODY
+
+    up, lo = clip("Atk_SlashRight"), joystick(0.5, 0.2)
+    c = combine(up, lo)
+    root = LAYOUT.channel_mask("root")
+    assert np.array_equal(c.mask & root, lo.mask & root)  # the root comes from the lower part only
+    hand = LAYOUT.body_mask(("right_hand",), ("dof", "local_pos"))
+    n = up.length  # combine holds the shorter part's last step to the longer part's length
+    assert (c.mask & hand).any() and np.allclose(c.values[:n, hand & c.mask], up.values[:, hand & c.mask])
+    legs = LAYOUT.body_mask(LOWER_BODY)
+    assert not (c.mask & legs & ~root).any()  # the joystick gives no leg channels
+    assert not c.mask[LAYOUT.slices["global_pos"]].any()
