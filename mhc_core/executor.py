@@ -23,6 +23,8 @@ from mhc_core.sim.env import MHCEnv
 from mhc_core.sim.fallen import FallenPool
 
 SHIPPED_CHECKPOINT = paths.REPO_ROOT / "checkpoints" / "mhc_policy.pt"
+# Fallen/got-up must persist this long: a hand brushing the floor in a crouch is not a fall.
+EVENT_PERSIST_STEPS = 10
 
 
 @dataclass
@@ -59,6 +61,10 @@ class MHCExecutor:
         from mhc_core.training.checkpoint import load_policy
 
         self.model, env_cfg, self.meta = load_policy(checkpoint or SHIPPED_CHECKPOINT)
+        if n < 16:  # inference on a handful of rows: a second torch thread only adds contention
+            import torch
+
+            torch.set_num_threads(1)
         episode = dataclasses.replace(env_cfg.episode, length=int(max_directive_seconds * env_cfg.physics.control_hz))
         cfg = dataclasses.replace(env_cfg, n_envs=n, auto_reset=False, terminate_on_fall=False, episode=episode,
                                   compute_rewards=False,
@@ -70,7 +76,6 @@ class MHCExecutor:
         self.rng = np.random.default_rng(seed)
         self._step = np.zeros(n, np.int64)
         self._time = np.zeros(n)
-        self._was_fallen = np.zeros(n, bool)
         self.trajectories = [Trajectory(self.control_dt) for _ in range(n)]
         self.pool = FallenPool.get(self.env.model, cfg.physics)
         self.reset_batch()
@@ -108,7 +113,8 @@ class MHCExecutor:
         self._active = [None] * n  # the directive as anchored in the world
         self._given = [None] * n  # the object the caller passed, to recognise a continuation
         self._time[:] = 0
-        self._was_fallen = self.env.is_fallen(self.env.state)
+        self._fallen = self.env.is_fallen(self.env.state)  # the debounced flag
+        self._flip = np.zeros(n, np.int64)  # consecutive steps the raw flag disagreed with it
         self.trajectories = [Trajectory(self.control_dt, qpos=[self.env.state.qpos[i].copy()], labels=[""])
                              for i in range(n)]
         return [self.state(i) for i in range(n)]
@@ -149,19 +155,20 @@ class MHCExecutor:
             obs = self.env.step(policy_actions(self.model, obs)).obs
             self._step += 1
             self._time += self.control_dt
-            fallen = self.env.is_fallen(self.env.state)
+            raw = self.env.is_fallen(self.env.state)
+            self._flip = np.where(raw != self._fallen, self._flip + 1, 0)
+            changed = self._flip >= EVENT_PERSIST_STEPS
             for i in range(self.n):
                 if self._step[i] == self.env.length[i] and self._active[i] is not None:
                     events[i].add("clip_finished")
-                if fallen[i] and not self._was_fallen[i]:
-                    events[i].add("fallen")
-                if self._was_fallen[i] and not fallen[i]:
-                    events[i].add("got_up")
+                if changed[i]:
+                    events[i].add("got_up" if self._fallen[i] else "fallen")
                 if self.record:
                     tr = self.trajectories[i]
                     tr.qpos.append(self.env.state.qpos[i].copy())
                     tr.labels.append(self._active[i].label if self._active[i] is not None else "")
-            self._was_fallen = fallen
+            self._fallen = np.where(changed, raw, self._fallen)
+            self._flip[changed] = 0
         for i in range(self.n):
             self.trajectories[i].events += [(round(float(self._time[i]), 4), e) for e in sorted(events[i])]
         return [StepResult(self.state(i), frozenset(events[i])) for i in range(self.n)]
@@ -174,5 +181,5 @@ class MHCExecutor:
         s = self.env.state
         return HumanoidState(
             time=float(self._time[i]), root_pos=s.body_pos[i, 0].copy(), heading=float(R.heading(s.body_rot[i, 0])),
-            root_vel=s.qvel[i, :3].copy(), fallen=bool(self.env.is_fallen(s)[i]), body_pos=s.body_pos[i].copy(),
+            root_vel=s.qvel[i, :3].copy(), fallen=bool(self._fallen[i]), body_pos=s.body_pos[i].copy(),
             qpos=s.qpos[i].copy(), qvel=s.qvel[i].copy())

@@ -125,15 +125,27 @@ class TransitionDataset:
     # -- files --------------------------------------------------------------------------------
 
     def save(self, path: str | os.PathLike) -> None:
+        save_npz(path, FILE_KIND, FORMAT_VERSION, self.to_arrays())
+
+    @classmethod
+    def load(cls, path: str | os.PathLike) -> "TransitionDataset":
+        return cls.from_arrays(load_npz(path, FILE_KIND, {FORMAT_VERSION}, _REQUIRED), path)
+
+    def to_arrays(self) -> dict[str, np.ndarray]:
+        """The npz fields of this dataset (other file kinds embed them, e.g. planning.collect)."""
         arrays = {"s": self.s, "a": self.a, "r": self.r, "s2": self.s2, "done": self.done,
                   "action_names": json_field(self.action_names),
                   "feature_names": json_field(self.feature_names)}
         arrays.update({RAW_PREFIX + name: value for name, value in self.raw.items()})
-        save_npz(path, FILE_KIND, FORMAT_VERSION, arrays)
+        return arrays
 
     @classmethod
-    def load(cls, path: str | os.PathLike) -> "TransitionDataset":
-        data = load_npz(path, FILE_KIND, {FORMAT_VERSION}, _REQUIRED)
+    def from_arrays(cls, data: Mapping[str, np.ndarray],
+                    path: str | os.PathLike) -> "TransitionDataset":
+        """The inverse of to_arrays; `path` names the file in errors."""
+        missing = [name for name in _REQUIRED if name not in data]
+        if missing:
+            raise PlannerFileError(f"{path}: missing field '{missing[0]}'")
         raw = {name[len(RAW_PREFIX):]: value for name, value in data.items()
                if name.startswith(RAW_PREFIX)}
         try:

@@ -6,7 +6,8 @@ Two exports, both pure functions of a LiftedPolicy:
 - `cluster_fsm`: a readable approximation: k-means clusters of the core states, each a state
   running its majority action; a transition to cluster j fires when j's centre is the nearest
   to the current features (distances in the planner's scaled feature space).
-The dict is engine-neutral; converting it to the FSM engine's YAML schema is left to the caller.
+The dicts are engine-neutral; planning.fsm_bridge builds the FSM engine's own machine for a
+task's plan (what `mhc plan` writes).
 """
 from __future__ import annotations
 

@@ -132,3 +132,22 @@ def eval_report(results_dir, no_videos, video_seconds):
         raise click.ClickException(f"no results in {d}: run `mhc eval SUITE` first")
     path = write_report(d, videos=not no_videos, video_seconds=video_seconds)
     click.echo(f"wrote {path}")
+
+
+@eval_group.command("stage1")
+@click.option("--checkpoint", type=click.Path(exists=True, dir_okay=False), default=None)
+@click.option("--seed", type=int, default=0)
+@click.option("--out", type=click.Path(dir_okay=False), default="results/eval/stage1.json", show_default=True)
+def eval_stage1(checkpoint, seed, out):
+    """Issue 4's Stage-1 capability checks (joystick walking, turning, staying up, crouching,
+    clips, getting up) with the executor; JSON to OUT."""
+    import json
+    from pathlib import Path
+
+    from mhc_core.evaluation.stage1 import stage1_checks
+
+    result = stage1_checks(checkpoint, seed)
+    Path(out).parent.mkdir(parents=True, exist_ok=True)
+    Path(out).write_text(json.dumps(result, indent=2))
+    click.echo(json.dumps(result["targets"], indent=2))
+

@@ -1,0 +1,122 @@
+"""Issue 4's Stage-1 ('planning-ready') capabilities, measured with the executor:
+
+- joystick walk/run at the commanded velocity (error averaged over 5 s),
+- turn to a commanded heading (time to within 0.3 rad),
+- stay up over 20 s with a new random command every 2 s,
+- crouch-walk with the root height lowered to 0.55 m,
+- fully specified clips (slashes, taunts, falls): success by the paper's failed-frame rule,
+- get up from a fallen pose (pelvis above 0.7 m within 5 s).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from mhc_core import rotations as R
+from mhc_core.directives.builders import clip, joystick
+from mhc_core.evaluation.metrics import episode_metrics
+from mhc_core.executor import MHCExecutor
+
+CLIPS = ("Atk_SlashRight", "Atk_SlashDown", "Atk_SlashLeft", "Taunt_Roar", "Taunt_PoundChest", "Fall_Backward", "Fall_Left")
+
+
+def _velocity_error(ex: MHCExecutor, speeds, seconds=5.0, settle=1.0) -> dict:
+    n = ex.n
+    ex.reset_batch(poses=["Idle_Ready"] * n)
+    ds = [joystick(float(v), 0.0, seconds=seconds + 1) for v in speeds]
+    ex.execute_batch(ds, settle)
+    start = [t.root[-1, :2].copy() for t in ex.trajectories]
+    out = ex.execute_batch(ds, seconds - settle)
+    rows = []
+    for i, v in enumerate(speeds):
+        tr = ex.trajectories[i]
+        vel = np.diff(tr.root[-int((seconds - settle) / tr.dt) - 1:, :2], axis=0) / tr.dt
+        rows.append({"command_m_s": float(v), "mean_velocity_error_m_s": float(np.linalg.norm(vel - [v, 0], axis=1).mean()),
+                     "advance_m": float(tr.root[-1, 0] - start[i][0]), "fell": bool(any(o for o in [out[i].state.fallen]))})
+    return {"cases": rows, "mean_velocity_error_m_s": float(np.mean([r["mean_velocity_error_m_s"] for r in rows]))}
+
+
+def _turn(ex: MHCExecutor, targets) -> dict:
+    ex.reset_batch(poses=["Idle_Ready"] * ex.n)
+    ex.execute_batch([joystick(0.0, float(h), seconds=4) for h in targets], 3.0)
+    rows = []
+    for i, h in enumerate(targets):
+        q = np.array(ex.trajectories[i].qpos)
+        err = np.abs(R.wrap_angle(R.heading(R.from_wxyz(q[:, 3:7])) - h))
+        hit = np.flatnonzero(err < 0.3)
+        rows.append({"target_rad": float(h), "time_to_heading_s": float(hit[0] * ex.control_dt) if len(hit) else None})
+    ok = [r["time_to_heading_s"] is not None and r["time_to_heading_s"] <= 2.0 for r in rows]
+    return {"cases": rows, "within_2s": float(np.mean(ok))}
+
+
+def _stay_up(ex: MHCExecutor, seed: int, seconds=20.0, period=2.0) -> dict:
+    rng = np.random.default_rng(seed)
+    ex.reset_batch(poses=["Idle_Ready"] * ex.n)
+    fell = np.zeros(ex.n, bool)
+    for _ in range(int(seconds / period)):
+        ds = [joystick(float(rng.uniform(0, 1.5)), float(rng.uniform(-np.pi, np.pi)), seconds=period + 1) for _ in range(ex.n)]
+        out = ex.execute_batch(ds, period)
+        fell |= np.array(["fallen" in o.events or o.state.fallen for o in out])
+    return {"episodes": ex.n, "stay_up_rate": float(1 - fell.mean())}
+
+
+def _crouch(ex: MHCExecutor) -> dict:
+    ex.reset_batch(poses=["Idle_Ready"] * ex.n)
+    out = ex.execute_batch([joystick(0.5, 0.0, height=0.55, seconds=6)] * ex.n, 5.0)
+    h = [float(t.root[-60:, 2].mean()) for t in ex.trajectories]
+    return {"mean_pelvis_height_m": float(np.mean(h)), "advance_m": float(np.mean([t.root[-1, 0] - t.root[0, 0] for t in ex.trajectories])),
+            "stay_up_rate": float(np.mean([not o.state.fallen for o in out]))}
+
+
+def _clips(ex: MHCExecutor) -> dict:
+    rows = []
+    for name in CLIPS:
+        ex.reset_batch(poses=[f"{name}@0"] * ex.n)
+        d = clip(name)
+        ex.execute_batch([d] * ex.n, d.duration)
+        ref = ex.env.values[0, : ex.env.length[0], :]
+        from mhc_core.directives.layout import LAYOUT
+        g = ref[:, LAYOUT.slices["global_pos"]].reshape(-1, 17, 3)
+        sim = np.array([q for q in ex.trajectories[0].qpos])
+        body = _body_positions(ex, sim)
+        n = min(len(g), len(body) - 1)
+        m = episode_metrics(body[1:n + 1], g[:n], ex.control_dt)
+        rows.append({"clip": name, "success": m.success, "mpjpe_mm": m.mpjpe_mm})
+    return {"cases": rows, "success": float(np.mean([r["success"] for r in rows]))}
+
+
+def _body_positions(ex: MHCExecutor, qpos: np.ndarray) -> np.ndarray:
+    import mujoco
+
+    d = mujoco.MjData(ex.env.model)
+    out = np.zeros((len(qpos), 17, 3))
+    for k, q in enumerate(qpos):
+        d.qpos[:] = q
+        mujoco.mj_kinematics(ex.env.model, d)
+        out[k] = d.xpos[1:]
+    return out
+
+
+def _getup(ex: MHCExecutor, seed: int) -> dict:
+    ex.reset_batch(poses=["fallen"] * ex.n, seed=seed)
+    ex.execute_batch([joystick(0.0, 0.0, seconds=6)] * ex.n, 5.0)
+    up = [bool((t.root[:, 2] > 0.7).any()) for t in ex.trajectories]
+    return {"episodes": ex.n, "got_up_rate": float(np.mean(up))}
+
+
+def stage1_checks(checkpoint=None, seed: int = 0, n: int = 8) -> dict:
+    one = MHCExecutor(checkpoint, n=1, seed=seed)
+    batch = MHCExecutor(checkpoint, n=n, seed=seed)
+    result = {
+        "walk_run": _velocity_error(MHCExecutor(checkpoint, n=4, seed=seed), [0.5, 0.8, 1.2, 1.5]),
+        "turn": _turn(MHCExecutor(checkpoint, n=4, seed=seed), [np.pi / 2, -np.pi / 2, np.pi, 3 * np.pi / 4]),
+        "stay_up_20s": _stay_up(batch, seed),
+        "crouch_walk": _crouch(MHCExecutor(checkpoint, n=2, seed=seed)),
+        "clips": _clips(one),
+        "getup": _getup(batch, seed),
+    }
+    result["targets"] = {"velocity_error_below_0.2": result["walk_run"]["mean_velocity_error_m_s"] < 0.2,
+                         "turn_within_2s": result["turn"]["within_2s"] >= 0.95,
+                         "stay_up_95": result["stay_up_20s"]["stay_up_rate"] >= 0.95,
+                         "clips_success_0.8": result["clips"]["success"] >= 0.8,
+                         "getup_0.8": result["getup"]["got_up_rate"] >= 0.8}
+    return result
