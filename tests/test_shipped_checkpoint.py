@@ -1,0 +1,29 @@
+"""The committed checkpoint: it loads on a fresh clone and drives the simulated humanoid."""
+import numpy as np
+import pytest
+
+from mhc_core.directives.builders import idle
+from mhc_core.executor import SHIPPED_CHECKPOINT, MHCExecutor
+from mhc_core.training.checkpoint import load_policy
+
+
+def test_shipped_checkpoint_is_small_and_loads():
+    assert SHIPPED_CHECKPOINT.is_file(), "checkpoints/mhc_policy.pt must be committed"
+    assert SHIPPED_CHECKPOINT.stat().st_size < 20 * 2**20
+    model, env_cfg, meta = load_policy(SHIPPED_CHECKPOINT)
+    assert env_cfg.obs_size == model.obs_size and meta["samples"] > 0
+
+
+def test_shipped_checkpoint_stands_for_10s_under_idle():
+    ex = MHCExecutor(n=1, seed=0)
+    ex.reset(pose="Idle_Ready")
+    d = idle(seconds=12.0)
+    heights = []
+    for _ in range(100):
+        r = ex.execute(d, 0.1)
+        heights.append(r.state.root_pos[2])
+        assert not r.state.fallen, f"fell after {r.state.time:.1f} s"
+    # standing, not crouching or sitting: the pelvis stays above 0.6 m nearly all the time
+    assert np.mean(np.array(heights) > 0.6) >= 0.9 and heights[-1] > 0.6
+    assert r.state.time == pytest.approx(10.0)
+    ex.close()
