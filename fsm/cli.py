@@ -43,15 +43,18 @@ def validate(file: Path) -> None:
 @click.option("--checkpoint", type=click.Path(exists=True, dir_okay=False, path_type=Path), default=None,
               help="MHC policy (default: the shipped checkpoint)")
 @click.option("--video/--no-video", default=True, show_default=True, help="write episode.mp4 per episode")
+@click.option("--random-goal", default=None, metavar="MIN,MAX",
+              help="per episode, set the 'goal' parameter at a seeded random direction MIN-MAX m from the start")
 def run(file: Path, assignments: tuple[str, ...], seed: int, episodes: int, out_dir: Path,
-        checkpoint: Path | None, video: bool) -> None:
+        checkpoint: Path | None, video: bool, random_goal: str | None = None) -> None:
     """Run FILE on the MHC executor and write logs, path plots and success statistics."""
     overrides = dict(parse_assignment(a) for a in assignments)
     machine = _load(file, _catalog(verbose=True))
     executor, registry = _make_executor(seed, checkpoint)
     catalog = Catalog(registry=registry, clips=_clips())
     config = RunConfig(seeds=range(seed, seed + episodes), overrides=overrides,
-                       out_dir=out_dir, hooks=_render_hooks(executor if video else None))
+                       out_dir=out_dir, hooks=_render_hooks(executor if video else None),
+                       per_seed=_random_goal(random_goal) if random_goal else None)
     try:
         result = run_batch(machine, executor, catalog, config)
     except FSMValidationError as exc:
@@ -83,6 +86,22 @@ def graph(file: Path, fmt: str, out: Path | None) -> None:
     else:
         out.write_text(text)
         click.echo(f"wrote {out}")
+
+
+def _random_goal(spec: str):
+    """'5,10' -> a function of the seed giving {'goal': [x, y]} 5-10 m from the origin."""
+    try:
+        lo, hi = (float(v) for v in spec.split(","))
+    except ValueError:
+        raise click.BadParameter(f"expected MIN,MAX in metres, got '{spec}'", param_hint="--random-goal") from None
+
+    def draw(seed: int) -> dict[str, Any]:
+        import numpy as np
+
+        rng = np.random.default_rng([seed, 7919])  # its own stream: the episode's draws stay as they were
+        r, a = rng.uniform(lo, hi), rng.uniform(-np.pi, np.pi)
+        return {"goal": [float(r * np.cos(a)), float(r * np.sin(a))]}
+    return draw
 
 
 def parse_assignment(text: str) -> tuple[str, Any]:

@@ -82,6 +82,7 @@ class RunConfig:
     overrides: Mapping[str, Any] = field(default_factory=dict)  # parameter -> value
     out_dir: Path | None = None  # where episode folders and summary.json go
     hooks: Sequence[RenderHook] = ()  # e.g. fsm.plot.render_run, called per episode
+    per_seed: Callable[[int], Mapping[str, Any]] | None = None  # extra overrides drawn per episode
 
 
 @dataclass
@@ -128,7 +129,8 @@ def run_batch(machine: Machine, executor: Any, catalog: Catalog,
     runner = Runner(machine, executor, catalog)
     records = []
     for index, seed in enumerate(config.seeds):
-        record = runner.run_episode(seed, config.overrides)
+        overrides = {**config.overrides, **(config.per_seed(seed) if config.per_seed else {})}
+        record = runner.run_episode(seed, overrides)
         records.append(record)
         if config.out_dir is not None:
             episode_dir = Path(config.out_dir) / f"episode_{index:03d}"

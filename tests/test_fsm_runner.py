@@ -364,3 +364,19 @@ def test_cli_run_without_the_mhc_executor(tmp_path, monkeypatch):
     result = CliRunner().invoke(fsm.cli.fsm, ["run", str(path), "--out", str(tmp_path / "o")])
     assert result.exit_code == 1
     assert "the MHC executor is not available" in result.output
+
+
+def test_cli_random_goals_are_seeded_and_in_range(tmp_path, monkeypatch):
+    monkeypatch.setattr(fsm.cli, "_make_executor", lambda seed, checkpoint=None: (PointMassExecutor(), REGISTRY))
+    monkeypatch.setattr(fsm.cli, "_clips", lambda: TEST_CLIPS)
+    path = tmp_path / "go.fsm.yaml"
+    path.write_text(GO_TO)
+    goals = []
+    for out in (tmp_path / "a", tmp_path / "b"):
+        r = CliRunner().invoke(fsm.cli.fsm, ["run", str(path), "--random-goal", "5,10", "--episodes", "3",
+                                             "--out", str(out), "--no-video"])
+        assert r.exit_code == 0, r.output
+        goals.append([json.loads((out / f"episode_{i:03d}" / "trajectory.json").read_text())["parameters"]["goal"]
+                      for i in range(3)])
+    assert goals[0] == goals[1] and len({tuple(g) for g in goals[0]}) == 3
+    assert all(5 <= (g[0] ** 2 + g[1] ** 2) ** 0.5 <= 10 for g in goals[0])

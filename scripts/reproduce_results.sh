@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Regenerates every committed result from the shipped checkpoint, in the order the README cites
+# them. Run after `bash scripts/setup.sh`; about 30-40 minutes on this project's 2-core machine.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export MUJOCO_GL="${MUJOCO_GL:-egl}"
+mhc=.venv/bin/mhc
+CK=checkpoints/mhc_policy.pt
+mkdir -p results/bench results/fsm results/plan
+$mhc bench env --json > results/bench/env.json                       # README: Performance
+$mhc eval all --checkpoint "$CK" --no-progress                         # results/eval/*.json
+$mhc eval all --baseline pd --no-progress                              # results/eval/*-pd.json
+$mhc eval report --video-seconds 4                                     # results/eval/REPORT.md
+$mhc eval stage1 --checkpoint "$CK" --out results/eval/stage1.json     # model card: Stage 1
+for task in a1_slash_walk_fall a2_crouch_walk_backwards; do            # README: FSM success rates
+  $mhc fsm run tasks/$task.fsm.yaml --random-goal 5,10 --episodes 20 --seed 0 --no-video \
+    --checkpoint "$CK" --out results/fsm/$task
+done
+for task in b1_reach_goal b2_avoid_goal b3_discount_low b3_discount_high; do   # README: planning
+  # one collected data set for all four (created by the first, reused zero-shot by the others)
+  $mhc plan tasks/$task.plan.yaml --out results/plan/$task --data results/plan/data.npz --checkpoint "$CK" --no-progress
+done
