@@ -55,6 +55,13 @@ class Trajectory:
                        [list(m) for m in z["markers"]])
 
 
+def _continues(new: Directive, old: Directive | None) -> bool:
+    """A combination continues the previous one when either of its parts is the very same object."""
+    if old is None or not new.parts or not old.parts:
+        return False
+    return any(a is b for a, b in zip(new.parts, old.parts))
+
+
 class MHCExecutor:
     def __init__(self, checkpoint: str | Path | None = None, n: int = 1, seed: int = 0, record: bool = True,
                  max_directive_seconds: float = 30.0):
@@ -144,7 +151,10 @@ class MHCExecutor:
             raise ValueError(f"execute_batch needs {self.n} directives, got {len(directives)}")
         for i, d in enumerate(directives):
             if d is not self._given[i]:
+                keep = self._step[i] if _continues(d, self._given[i]) else None
                 self._start(i, d)
+                if keep is not None:  # same clip part, new joystick part: play on
+                    self._step[i] = self.env.t[i] = min(keep, self.env.length[i])
                 self._given[i] = d
         steps = max(1, int(round(duration / self.control_dt)))
         events = [set() for _ in range(self.n)]

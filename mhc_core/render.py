@@ -99,7 +99,8 @@ def _point_parameters(params: dict) -> list[Marker]:
     return out
 
 
-def episode_video_hook(executor, frame_step: int = 2, cfg: RenderConfig = RenderConfig(width=480, height=360)):
+def episode_video_hook(executor, frame_step: int = 2, cfg: RenderConfig = RenderConfig(width=480, height=360),
+                       progress: bool = True):
     """An FSM-runner hook writing episode.mp4: the simulated humanoid (every control step of the
     executor's record), goal markers, and a caption with the machine's state and the directive."""
     def hook(record, out_dir) -> Path:
@@ -118,7 +119,7 @@ def episode_video_hook(executor, frame_step: int = 2, cfg: RenderConfig = Render
 
         out = Path(out_dir) / "episode.mp4"
         return render_video(executor.env.model, qpos, out, dataclasses.replace(cfg, fps=1 / dt),
-                            caption=caption, markers=lambda t: markers)
+                            caption=caption, markers=lambda t: markers, progress=progress)
     return hook
 
 
@@ -140,6 +141,8 @@ def plot_topdown(trajectories: Sequence, out: str | Path, goals: Sequence[Sequen
             ax.annotate(event, root[k, :2], fontsize=7)
     for g in goals:
         ax.plot(g[0], g[1], "*", color="tab:red", ms=14)
+    if len(trajectories) > 1:
+        ax.legend(fontsize=7)
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")

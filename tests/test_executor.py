@@ -161,3 +161,13 @@ def test_combine_keeps_each_parts_channels():
     legs = LAYOUT.body_mask(LOWER_BODY)
     assert not (c.mask & legs & ~root).any()  # the joystick gives no leg channels
     assert not c.mask[LAYOUT.slices["global_pos"]].any()
+
+
+def test_combination_with_an_updated_joystick_part_keeps_playing_its_clip(ex):
+    ex.reset()
+    slash = clip("Atk_SlashRight")
+    ex.execute(combine(slash, joystick(0.5, 0.0)), 0.5)
+    ex.execute(combine(slash, joystick(0.5, 0.2)), 0.5)  # new heading, same clip object
+    assert ex.env.t[0] == 30
+    ex.execute(combine(clip("Atk_SlashRight"), joystick(0.5, 0.2)), 0.1)  # a new clip restarts
+    assert ex.env.t[0] == 3

@@ -92,7 +92,8 @@ def combine(upper: Directive, lower: Directive) -> Directive:
     values = np.where(take_up, up.values, lo.values)
     mask = (take_up & up.mask) | (lower_dims & lo.mask)
     frame = lower.frame
-    return Directive(values, mask, LIBRARY_FPS, f"combine({upper.label} | {lower.label})", frame=frame)
+    return Directive(values, mask, LIBRARY_FPS, f"combine({upper.label} | {lower.label})", frame=frame,
+                     parts=(upper, lower))
 
 
 def _hold(d: Directive, n: int) -> Directive:

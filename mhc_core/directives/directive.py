@@ -26,6 +26,9 @@ class Directive:
     # "world": positions and headings are absolute. "humanoid": the executor anchors the
     # directive's first root position and heading at the humanoid's own when it starts.
     frame: str = "world"
+    # The directives a combination was made of: the executor continues a combination whose
+    # time-varying part is unchanged (a slash keeps playing while the joystick part is updated).
+    parts: tuple = field(default=(), repr=False, compare=False)
 
     def __post_init__(self):
         values = np.asarray(self.values)
