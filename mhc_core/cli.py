@@ -224,6 +224,28 @@ def bench_env_cmd(n_envs, substeps, steps, as_json):
     _emit(r, as_json, [f"{k}: {v}" for k, v in r.items()])
 
 
+@bench.command("executor")
+@click.option("--seconds", type=float, default=20.0, help="simulated seconds to time")
+@click.option("--checkpoint", type=click.Path(exists=True, dir_okay=False), default=None)
+@click.option("--json", "as_json", is_flag=True)
+def bench_executor_cmd(seconds, checkpoint, as_json):
+    """Real-time factor of one humanoid under the controller (simulated s per wall s)."""
+    import time
+
+    from mhc_core.directives.builders import joystick
+    from mhc_core.executor import MHCExecutor
+
+    ex = MHCExecutor(checkpoint, n=1, seed=0, record=False, max_directive_seconds=seconds + 2)
+    ex.reset()
+    d = joystick(0.8, 0.0, seconds=seconds + 2)
+    ex.execute(d, 1.0)  # warm-up
+    t = time.perf_counter()
+    ex.execute(d, seconds)
+    wall = time.perf_counter() - t
+    r = {"simulated_s": seconds, "wall_s": round(wall, 3), "real_time_factor": round(seconds / wall, 1)}
+    _emit(r, as_json, [f"{k}: {v}" for k, v in r.items()])
+
+
 # --------------------------------------------------------------------------------------- train
 @main.command()
 @click.option("--config", "config_path", type=click.Path(dir_okay=False), help="YAML training config")

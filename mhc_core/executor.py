@@ -72,6 +72,8 @@ class MHCExecutor:
             import torch
 
             torch.set_num_threads(1)
+            # bf16 autocast re-casts every weight on each call: for a few rows fp32 is 4x faster
+            self.model.actor.bf16 = False
         episode = dataclasses.replace(env_cfg.episode, length=int(max_directive_seconds * env_cfg.physics.control_hz))
         cfg = dataclasses.replace(env_cfg, n_envs=n, auto_reset=False, terminate_on_fall=False, episode=episode,
                                   compute_rewards=False,
