@@ -20,3 +20,6 @@ for task in b1_reach_goal b2_avoid_goal b3_discount_low b3_discount_high; do   #
   # one collected data set for all four (created by the first, reused zero-shot by the others)
   $mhc plan tasks/$task.plan.yaml --out results/plan/$task --data results/plan/data.npz --checkpoint "$CK" --no-progress
 done
+.venv/bin/python tasks/modality_demos.py --out results/modalities --checkpoint "$CK"   # one video per modality
+$mhc bench executor --json > results/bench/executor.json             # README: Performance
+$mhc demo --out out/demo                                              # the main demo
