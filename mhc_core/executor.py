@@ -164,10 +164,11 @@ class MHCExecutor:
 
         obs = self.env.observe()
         for _ in range(steps):
-            obs = self.env.step(policy_actions(self.model, obs)).obs
+            out = self.env.step(policy_actions(self.model, obs))
+            obs = out.obs
             self._step += 1
             self._time += self.control_dt
-            raw = self.env.is_fallen(self.env.state)
+            raw = out.info["fallen"]
             self._flip = np.where(raw != self._fallen, self._flip + 1, 0)
             changed = self._flip >= EVENT_PERSIST_STEPS
             for i in range(self.n):

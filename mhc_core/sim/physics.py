@@ -42,6 +42,10 @@ class BatchedPhysics:
         self._kin = mujoco.MjData(model)
         self._rollout = rollout.Rollout(nthread=self.nthread) if self.nthread > 1 else None
         self.state = np.zeros((n, self.nstate))
+        # skip_checks: our shapes are fixed, so the wrapper's checks (80 us a call) and allocations go
+        self._models = [model] * n
+        self._out_state = np.zeros((n, cfg.substeps, self.nstate))
+        self._out_sensors = np.zeros((n, cfg.substeps, model.nsensordata))
         self._sensors = np.zeros((n, model.nsensordata))
         self._qpos = slice(1, 1 + model.nq)
         self._qvel = slice(1 + model.nq, 1 + model.nq + model.nv)
@@ -76,11 +80,14 @@ class BatchedPhysics:
     def step(self, ctrl: np.ndarray) -> np.ndarray:
         """Hold PD targets `ctrl` (N, nu) for the configured substeps. Returns a bool (N,) of blow-ups."""
         t_before = self.state[:, 0].copy()
-        ctrl = np.ascontiguousarray(np.broadcast_to(ctrl[:, None, :], (self.n, self.cfg.substeps, self.model.nu)))
+        ctrl = np.ascontiguousarray(np.broadcast_to(ctrl[:, None, :], (self.n, self.cfg.substeps, self.model.nu)),
+                                    dtype=np.float64)
         if self._rollout is not None:
-            states, sensors = self._rollout.rollout(self.model, self._datas, self.state, ctrl, nstep=self.cfg.substeps)
+            states, sensors = self._rollout.rollout(self._models, self._datas, self.state, ctrl, nstep=self.cfg.substeps,
+                                                    skip_checks=True, state=self._out_state, sensordata=self._out_sensors)
         else:
-            states, sensors = rollout.rollout(self.model, self._datas[0], self.state, ctrl, nstep=self.cfg.substeps)
+            states, sensors = rollout.rollout(self._models, self._datas, self.state, ctrl, nstep=self.cfg.substeps,
+                                              skip_checks=True, state=self._out_state, sensordata=self._out_sensors)
         self.state = states[:, -1].copy()
         self._sensors = sensors[:, -1].copy()
         bad = ~np.isfinite(self.state).all(axis=1) | (np.abs(self.qvel).max(axis=1) > BLOWUP_QVEL)
