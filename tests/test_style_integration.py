@@ -1,24 +1,20 @@
-import csv, dataclasses
+"""The style reward inside the training loop: resume with style on, and off leaves rewards alone."""
+import dataclasses
+
 import torch
 
 from mhc_core import config as config_io
-from mhc_core.paths import REPO_ROOT
 from mhc_core.training.config import TrainConfig
 from mhc_core.training.runner import Trainer
 from mhc_core.training.style import StyleConfig
+from test_training import _rows
+from test_training import _small as _small_no_style
 
-SMOKE = config_io.load(TrainConfig, REPO_ROOT / "configs" / "smoke.yaml")
-
-def _rows(d):
-    with open(d / "progress.csv") as f:
-        return list(csv.DictReader(f))
 
 def _small(samples, style=True):
-    run = dataclasses.replace(SMOKE.run, max_samples=samples, save_every=2, eval_every=2)
-    env = dataclasses.replace(SMOKE.env, n_envs=8)
     st = StyleConfig(enabled=style, hidden=(32, 16), batch=64, replay_size=1000)
-    return dataclasses.replace(SMOKE, run=run, env=env, style=st,
-                               ppo=dataclasses.replace(SMOKE.ppo, steps_per_env=16, minibatch=64))
+    return dataclasses.replace(_small_no_style(samples), style=st)
+
 
 def test_resume_bit_for_bit_with_style(tmp_path):
     per_iter = 8 * 16
