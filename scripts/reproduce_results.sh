@@ -9,7 +9,7 @@ CK=checkpoints/mhc_policy.pt
 mkdir -p results/bench results/fsm results/plan
 $mhc bench env --json > results/bench/env.json                       # README: Performance
 $mhc eval all --checkpoint "$CK" --no-progress                         # results/eval/*.json
-$mhc eval all --baseline pd --no-progress                              # results/eval/*-pd.json
+$mhc eval all --baseline pd --checkpoint "$CK" --no-progress         # results/eval/*-pd.json
 $mhc eval report --video-seconds 4                                     # results/eval/REPORT.md
 $mhc eval stage1 --checkpoint "$CK" --out results/eval/stage1.json     # model card: Stage 1
 for task in a1_slash_walk_fall a2_crouch_walk_backwards; do            # README: FSM success rates
