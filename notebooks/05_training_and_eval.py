@@ -59,27 +59,11 @@ else:
 # training budgets differ: the paper's rows are for orientation, not a like-for-like comparison.
 
 # %%
-from mhc_core.evaluation.report import (PAPER_TABLE1, SUITE_TITLES, controller_label,  # noqa: E402
-                                        load_results)
-from mhc_core.evaluation.suites import SUITES, TABLE1_SUITES  # noqa: E402
+from mhc_core.evaluation.report import SUITE_TITLES, controller_label, load_results, table1  # noqa: E402
+from mhc_core.evaluation.suites import SUITES  # noqa: E402
 
 results = load_results(ROOT / "results" / "eval")
-
-
-def cell(value, spec):
-    return "-" if value is None else format(value, spec)
-
-
-head = "| Method | " + " | ".join(f"{SUITE_TITLES[s]} MPJPE (mm) | {SUITE_TITLES[s]} success" for s in TABLE1_SUITES)
-lines = [head + " |", "|" + "---|" * (1 + 2 * len(TABLE1_SUITES))]
-for name, row in PAPER_TABLE1.items():
-    lines.append(f"| {name} | " + " | ".join(f"{row[s][0]:.2f} | {row[s][1]:.2f}" for s in TABLE1_SUITES) + " |")
-for tag in sorted(results):
-    cells = []
-    for s in TABLE1_SUITES:
-        r = results[tag].get(s)
-        cells += [cell(r and r["mpjpe_mm"], ".2f"), cell(r and r["success"], ".2f")]
-    lines.append(f"| **{controller_label(tag, results[tag])}** | " + " | ".join(cells) + " |")
+lines = table1(results)
 display(Markdown("\n".join(lines) if results else "no evaluation results in results/eval/ (run `mhc eval all`)"))
 
 # %% [markdown]

@@ -60,7 +60,8 @@ def _fmt(v, spec: str) -> str:
     return "-" if v is None else format(v, spec)
 
 
-def _table1(res) -> list[str]:
+def table1(res) -> list[str]:
+    """Table 1 as markdown lines: the paper's rows, then ours (REPORT.md and notebook 05)."""
     head = "| Method | " + " | ".join(f"{SUITE_TITLES[s]} MPJPE (mm) | {SUITE_TITLES[s]} success" for s in TABLE1_SUITES) + " |"
     lines = [head, "|" + "---|" * (1 + 2 * len(TABLE1_SUITES))]
     for name, row in PAPER_TABLE1.items():
@@ -207,7 +208,7 @@ def write_report(d: str | Path, videos: bool = True, video_seconds: float = 4.0,
             L += [f"**Warning:** the {controller_label(tag, rs)} results come from {len(seen)} different checkpoints "
                   f"or training stages: " + ", ".join(f"{s}: {rs[s]['controller']['name']} "
                                                      f"({rs[s]['controller'].get('samples', '?')} samples)" for s in rs), ""]
-    L += ["## Table 1", ""] + _table1(res)
+    L += ["## Table 1", ""] + table1(res)
     L += ["", "## Every suite, with the guards against standing still (global, root velocity) and shaking (jitter)", ""]
     L += _all_suites(res)
     L += ["", "## Figure 6: completing missing information", ""]

@@ -13,6 +13,7 @@ import numpy as np
 
 from mhc_core import rotations as R
 from mhc_core.directives.layout import LAYOUT
+from mhc_core.motion.features import to_heading_frame
 from mhc_core.sim.physics import BodyState
 
 # (term, directive field, error scale k, threshold that gates later terms)
@@ -92,8 +93,6 @@ def tracking_errors(s: BodyState, ref: np.ndarray, mask: np.ndarray) -> dict[str
 
 
 def _local_pos(s: BodyState) -> np.ndarray:
-    from mhc_core.motion.features import to_heading_frame
-
     return to_heading_frame(s.body_pos[:, 0], s.body_rot[:, 0], s.body_pos)
 
 
