@@ -75,7 +75,7 @@ class MHCExecutor:
             # bf16 autocast re-casts every weight on each call: for a few rows fp32 is 4x faster
             self.model.actor.bf16 = False
         episode = dataclasses.replace(env_cfg.episode, length=int(max_directive_seconds * env_cfg.physics.control_hz))
-        cfg = dataclasses.replace(env_cfg, n_envs=n, auto_reset=False, terminate_on_fall=False, episode=episode,
+        cfg = dataclasses.replace(env_cfg, n_envs=n, auto_reset=False, terminate_on_fall=False, terminate_on_drift=False, episode=episode,
                                   compute_rewards=False,
                                   fallen_init_prob=0.0, bank_size=1, seed=seed, clips=None,
                                   nthread=1 if n < 16 else env_cfg.nthread)

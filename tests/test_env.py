@@ -50,7 +50,8 @@ def test_pd_held_standing_pose_stays_up_for_5s(lib):
 
 
 def test_termination_fires_on_a_fall(lib):
-    env = MHCEnv(dataclasses.replace(SMALL, n_envs=1, auto_reset=False, fallen_init_prob=0.1), library=lib)
+    env = MHCEnv(dataclasses.replace(SMALL, n_envs=1, auto_reset=False, fallen_init_prob=0.1, terminate_on_drift=False),
+                 library=lib)
     d = hold_directive(lib, "Idle_Ready", 0, 301)
     env.set_directive(0, d)
     q, v = env.fallen_pool.sample(np.random.default_rng(0), (0.0, 0.0))  # lying on the ground
@@ -146,3 +147,37 @@ def test_blowup_is_detected_reset_and_reported(lib):
     assert out.terminated[0] and not out.terminated[1] and e.blowups == 1
     assert np.isfinite(out.obs).all()
     e.close()
+
+
+def _moved(d: Directive, dx: float) -> Directive:
+    """The same directive with every position shifted dx metres along x."""
+    values = d.values.copy()
+    values[:, LAYOUT.slices["root_xy"].start] += dx
+    gp = values[:, LAYOUT.slices["global_pos"]].reshape(len(values), -1, 3)
+    gp[..., 0] += dx
+    values[:, LAYOUT.slices["global_pos"]] = gp.reshape(len(values), -1)
+    return dataclasses.replace(d, values=values)
+
+
+@pytest.mark.parametrize("mask_name, dx, drifts", [("full", 0.2, False), ("full", 0.8, True),
+                                                    ("root_local_key", 0.8, False), ("root", 5.0, False)])
+def test_drift_termination_needs_given_positions_far_away(lib, mask_name, dx, drifts):
+    env = MHCEnv(dataclasses.replace(SMALL, n_envs=1, auto_reset=False), library=lib)
+    d = hold_directive(lib, *BALANCED, 31)
+    env.place([0], d.qpos[:1], d.qvel[:1])  # the humanoid stands where d is; the directive is dx away
+    env.set_directive(0, _moved(d, dx).with_mask(preset(mask_name)))
+    out = env.step(np.zeros((1, 31)))
+    assert bool(out.terminated[0]) == drifts
+    env.close()
+
+
+def test_root_xy_alone_drifts_beyond_max_root_error(lib):
+    env = MHCEnv(dataclasses.replace(SMALL, n_envs=1, auto_reset=False), library=lib)
+    d = hold_directive(lib, *BALANCED, 31)
+    env.place([0], d.qpos[:1], d.qvel[:1])
+    mask = preset("root") | LAYOUT.field_mask("root_xy")
+    env.set_directive(0, _moved(d, 0.8).with_mask(mask))
+    assert not env.step(np.zeros((1, 31))).terminated[0]
+    env.set_directive(0, _moved(d, 1.5).with_mask(mask))
+    assert env.step(np.zeros((1, 31))).terminated[0]
+    env.close()

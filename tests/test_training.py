@@ -59,3 +59,41 @@ def test_corrupt_checkpoint_gives_a_clear_error(tmp_path):
         load_policy(bad)
     with pytest.raises(CheckpointError, match="not found"):
         load_policy(tmp_path / "missing.pt")
+
+
+def test_init_from_starts_from_another_runs_weights(tmp_path):
+    Trainer(_small(2 * 8 * 16), tmp_path / "first").train(progress=False)
+    src, _, _ = load_policy(tmp_path / "first" / "policy.pt")
+    cfg = _small(8 * 16)
+    cfg = dataclasses.replace(cfg, run=dataclasses.replace(cfg.run, init_from=str(tmp_path / "first" / "policy.pt")))
+    warm = Trainer(cfg, tmp_path / "second")
+    for k, v in src.state_dict().items():
+        assert torch.equal(warm.model.state_dict()[k], v), k
+    cold = Trainer(_small(8 * 16), tmp_path / "third")
+    assert not torch.equal(cold.model.norm.mean, src.norm.mean)
+
+
+def test_init_from_a_mismatched_network_is_a_clear_error(tmp_path):
+    Trainer(_small(8 * 16), tmp_path / "first").train(progress=False)
+    cfg = _small(8 * 16)
+    cfg = dataclasses.replace(cfg, network=dataclasses.replace(cfg.network, actor=(64, 32)),
+                              run=dataclasses.replace(cfg.run, init_from=str(tmp_path / "first" / "policy.pt")))
+    with pytest.raises(CheckpointError, match="run.init_from weights do not fit"):
+        Trainer(cfg, tmp_path / "second")
+
+
+def test_adaptive_lr_follows_the_kl():
+    from mhc_core.training.ppo import PPOConfig, adapt_lr
+
+    cfg = PPOConfig(desired_kl=0.01, lr_min=1e-5, lr_max=1e-3)
+    opt = torch.optim.Adam([torch.nn.Parameter(torch.zeros(1))], lr=1e-4)
+    adapt_lr(opt, 0.05, cfg)
+    assert opt.param_groups[0]["lr"] == pytest.approx(1e-4 / 1.5)
+    adapt_lr(opt, 0.001, cfg)
+    adapt_lr(opt, 0.001, cfg)
+    assert opt.param_groups[0]["lr"] == pytest.approx(1.5e-4)
+    adapt_lr(opt, 0.01, cfg)  # inside the band: unchanged
+    assert opt.param_groups[0]["lr"] == pytest.approx(1.5e-4)
+    for _ in range(30):
+        adapt_lr(opt, 1.0, cfg)
+    assert opt.param_groups[0]["lr"] == pytest.approx(1e-5)

@@ -41,6 +41,13 @@ class EnvConfig:
     getup_grace_steps: int = 90  # after a fallen start, falls do not terminate for this long
     max_fallen_steps: int = 10  # consecutive fallen steps before termination
     terminate_on_fall: bool = True
+    # Early termination on drifting from the directive (DeepMimic/PHC-style): without it a policy
+    # that stands while the reference walks away keeps most of its tracking reward. Measured as
+    # the mean error of the given global body positions, else the root's xy when that is given;
+    # a joystick directive (no positions) never drifts. Fallen starts are exempt during their grace.
+    terminate_on_drift: bool = True
+    max_body_error: float = 0.5  # m, mean over given global body positions
+    max_root_error: float = 1.0  # m, root xy, when only it is given
     auto_reset: bool = True
     compute_rewards: bool = True  # the executor needs none
     clips: tuple[str, ...] | None = None  # subset of the library; None = all 87
@@ -171,6 +178,19 @@ class MHCEnv:
         low_body = (s.body_pos[:, self._fall_ids, 2] < self._fall_h).any(axis=1)
         return low_body | (s.body_pos[:, 0, 2] < PELVIS_FALLEN)
 
+    def drifted(self, s: BodyState, ref: np.ndarray) -> np.ndarray:
+        """Whether each humanoid is further from its directive's given positions than allowed."""
+        sl = LAYOUT.slices
+        nb = s.body_pos.shape[1]
+        given = self.mask[:, sl["global_pos"]].reshape(self.n, nb, 3).all(-1)
+        d = np.linalg.norm(s.body_pos - ref[:, sl["global_pos"]].reshape(self.n, nb, 3), axis=-1)
+        n_given = given.sum(1)
+        body_err = (d * given).sum(1) / np.maximum(n_given, 1)
+        root_err = np.linalg.norm(s.body_pos[:, 0, :2] - ref[:, sl["root_xy"]], axis=-1)
+        root_given = self.mask[:, sl["root_xy"]].all(1)
+        return np.where(n_given > 0, body_err > self.cfg.max_body_error,
+                        root_given & (root_err > self.cfg.max_root_error))
+
     # -- step ------------------------------------------------------------------------------
     def step(self, actions: np.ndarray) -> StepOutput:
         actions = np.clip(np.asarray(actions, np.float32), -1.0, 1.0)
@@ -200,6 +220,8 @@ class MHCEnv:
         terminated = blown.copy()
         if self.cfg.terminate_on_fall:
             terminated |= (self.fallen_steps > self.cfg.max_fallen_steps) & (self.grace == 0)
+        if self.cfg.terminate_on_drift:
+            terminated |= self.drifted(s, ref_next) & (self.grace == 0)
         truncated = (self.t >= self.length) & ~terminated
         self.t = np.minimum(self.t, self.length)  # without auto-reset a finished directive holds its last step
         self.episode_return += reward

@@ -20,8 +20,10 @@ from mhc_core.sim.physics import BodyState
 CASCADE = (
     ("height", "root_z", 25.0, 0.85),  # passes within 8 cm
     ("facing", "root_rot", 2.0, 0.85),
-    ("root_vel", "root_linvel", 1.0, 0.75),
-    ("root_angvel", "root_angvel", 0.1, 0.75),
+    # k = 1 made standing still under a 0.8 m/s command score 0.53 on this term (0.88 averaged
+    # with the others): staying put beat walking and risking a fall. k = 4 scores it 0.08.
+    ("root_vel", "root_linvel", 4.0, 0.75),  # passes within 0.27 m/s
+    ("root_angvel", "root_angvel", 0.25, 0.75),  # passes within 1.1 rad/s
     ("root_xy", "root_xy", 2.0, 0.0),
     ("dof", "dof", 2.0, 0.0),
     ("local_pos", "local_pos", 40.0, 0.0),

@@ -21,6 +21,7 @@ class RunConfig:
     eval_steps: int = 150
     torch_threads: int = 2
     tensorboard: bool = True
+    init_from: str | None = None  # a policy checkpoint to start from (a curriculum step); ignored on --resume
 
 
 @dataclass(frozen=True)

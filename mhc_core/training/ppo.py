@@ -22,6 +22,11 @@ class PPOConfig:
     value_coef: float = 1.0
     bound_coef: float = 10.0  # keeps action means inside [-1, 1]
     max_grad_norm: float = 1.0
+    # rsl_rl's adaptive step: after each minibatch, lr /= 1.5 when KL > 2 desired, *= 1.5 when
+    # KL < desired / 2 (within lr_min..lr_max). None keeps lr fixed.
+    desired_kl: float | None = None
+    lr_min: float = 1e-5
+    lr_max: float = 1e-3
 
 
 def ppo_update(model: ActorCritic, opt: torch.optim.Optimizer, storage: RolloutStorage, cfg: PPOConfig,
@@ -46,9 +51,24 @@ def ppo_update(model: ActorCritic, opt: torch.optim.Optimizer, storage: RolloutS
             nn.utils.clip_grad_norm_(model.critic.parameters(), cfg.max_grad_norm)
             opt.step()
             with torch.no_grad():
+                kl = ((ratio - 1) - (logp - old_logp)).mean().item()
                 stats["policy_loss"] += pg.item()
                 stats["value_loss"] += v_loss.item()
-                stats["approx_kl"] += ((ratio - 1) - (logp - old_logp)).mean().item()
+                stats["approx_kl"] += kl
                 stats["clip_frac"] += ((ratio - 1).abs() > cfg.clip).float().mean().item()
             n += 1
-    return {k: v / max(n, 1) for k, v in stats.items()}
+            if cfg.desired_kl is not None:
+                adapt_lr(opt, kl, cfg)
+    out = {k: v / max(n, 1) for k, v in stats.items()}
+    out["lr"] = opt.param_groups[0]["lr"]
+    return out
+
+
+def adapt_lr(opt: torch.optim.Optimizer, kl: float, cfg: PPOConfig) -> None:
+    lr = opt.param_groups[0]["lr"]
+    if kl > 2.0 * cfg.desired_kl:
+        lr = max(cfg.lr_min, lr / 1.5)
+    elif kl < 0.5 * cfg.desired_kl:
+        lr = min(cfg.lr_max, lr * 1.5)
+    for group in opt.param_groups:
+        group["lr"] = lr

@@ -17,7 +17,7 @@ from tqdm import tqdm
 
 from mhc_core.evaluation.quick import QuickEval
 from mhc_core.sim.env import MHCEnv
-from mhc_core.training.checkpoint import atomic_save, save_policy
+from mhc_core.training.checkpoint import CheckpointError, atomic_save, load_policy, save_policy
 from mhc_core.training.config import TrainConfig
 from mhc_core.training.networks import ActorCritic
 from mhc_core.training.ppo import ppo_update
@@ -25,7 +25,7 @@ from mhc_core.training.storage import RolloutStorage
 from mhc_core.training.style import StyleReward
 
 CSV_FIELDS = ("iteration", "samples", "wall_s", "samples_per_s", "reward", "track", "style", "episode_length",
-              "fall_rate", "approx_kl", "value_loss", "eval_success", "eval_mpjpe_mm", "blowups")
+              "fall_rate", "approx_kl", "lr", "value_loss", "eval_success", "eval_mpjpe_mm", "blowups")
 
 
 class Trainer:
@@ -48,6 +48,8 @@ class Trainer:
         self.style.reset(self.env.state)
         if resume and (self.run_dir / "resume.pt").is_file():
             self._load_resume()
+        elif cfg.run.init_from:
+            self._init_from(cfg.run.init_from)
         (self.run_dir / "config.json").write_text(json.dumps(dataclasses.asdict(cfg), indent=2))
 
     # -- persistence -----------------------------------------------------------------------
@@ -69,6 +71,16 @@ class Trainer:
         if "style" in ck:
             self.style.load_state_dict(ck["style"])
         self.obs = self.env.observe()
+
+    def _init_from(self, path: str) -> None:
+        src, _, _ = load_policy(path)
+        if (src.obs_size, src.n_actions) != (self.model.obs_size, self.model.n_actions):
+            raise CheckpointError(f"{path}: run.init_from has obs/action sizes {src.obs_size}/{src.n_actions}, "
+                                  f"this run needs {self.model.obs_size}/{self.model.n_actions}")
+        try:
+            self.model.load_state_dict(src.state_dict())
+        except RuntimeError as exc:
+            raise CheckpointError(f"{path}: run.init_from weights do not fit this run's network: {exc}") from None
 
     def _log(self, row: dict) -> None:
         if self.cfg.run.tensorboard:
