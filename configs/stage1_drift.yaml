@@ -16,7 +16,8 @@ env:
           Taunt_ShieldKnock, Shield_BlockCrouch, Sword_ParryCrouch, Fall_Backward, Fall_Left, Fall_Right]
   episode:
     mplus_prob: 0.3
-    mask_presets: [full, full, root, root, root, root, proprio, proprio_fk, keypoints]
+    # joystick_upper (added at 4M samples, on resume): what an FSM's combine(clip, joystick) gives
+    mask_presets: [full, full, root, root, root, root, joystick_upper, joystick_upper, proprio, proprio_fk, keypoints]
 ppo: {steps_per_env: 32, epochs: 5, minibatch: 1024, lr: 0.0002, desired_kl: 0.01}
 run: {name: stage1_drift, max_wall_s: 9000, save_every: 10, eval_every: 10, eval_clips: 16, eval_steps: 150,
       torch_threads: 2, init_from: checkpoints/mhc_policy.pt}

@@ -65,3 +65,11 @@ def test_episode_sampling_is_seeded(lib):
     a = sample_episode_directive(src, np.random.default_rng(5), EpisodeConfig())
     b = sample_episode_directive(src, np.random.default_rng(5), EpisodeConfig())
     assert np.array_equal(a.values, b.values) and np.array_equal(a.mask, b.mask)
+
+
+def test_joystick_upper_preset_is_what_combine_of_a_clip_and_a_joystick_gives():
+    from mhc_core.directives.builders import clip, combine, joystick
+    from mhc_core.directives.masks import preset
+
+    d = combine(clip("Atk_SlashRight"), joystick(1.0, 0.5))
+    assert (d.mask == preset("joystick_upper")).all()

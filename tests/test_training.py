@@ -97,3 +97,19 @@ def test_adaptive_lr_follows_the_kl():
     for _ in range(30):
         adapt_lr(opt, 1.0, cfg)
     assert opt.param_groups[0]["lr"] == pytest.approx(1e-5)
+
+
+def test_resume_after_a_kill_logs_each_iteration_once(tmp_path):
+    import shutil
+
+    per_iter = 8 * 16
+    Trainer(_small(4 * per_iter), tmp_path / "straight").train(progress=False)
+    run = tmp_path / "killed"
+    Trainer(_small(2 * per_iter), run).train(progress=False)
+    shutil.copy(run / "resume.pt", tmp_path / "at2.pt")
+    Trainer(_small(3 * per_iter), run, resume=True).train(progress=False)
+    shutil.copy(tmp_path / "at2.pt", run / "resume.pt")  # killed after logging iteration 3, before saving it
+    Trainer(_small(4 * per_iter), run, resume=True).train(progress=False)
+    rows = _rows(run)
+    assert [r["iteration"] for r in rows] == ["1", "2", "3", "4"]
+    assert [r["reward"] for r in rows] == [r["reward"] for r in _rows(tmp_path / "straight")]

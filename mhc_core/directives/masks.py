@@ -21,6 +21,10 @@ def _preset_masks() -> dict[str, np.ndarray]:
         "root": L.field_mask(*_ROOT_NO_XY),  # the joystick case: no absolute position
         "root_local_key": L.channel_mask("root") | L.body_mask(KEY_BODIES, ("local_pos",)),
         "root_upper": L.channel_mask("root") | L.body_mask(UPPER_BODY),
+        # What builders.combine(clip, joystick) gives: the joystick's root channels and the clip's
+        # frame-free upper-body channels (an FSM's walk-while-slashing).
+        "joystick_upper": L.field_mask(*_ROOT_NO_XY) | L.body_mask(
+            tuple(b for b in UPPER_BODY if b != "pelvis"), ("local_pos", "joint_rot", "dof", "dof_vel")),
     }
 
 

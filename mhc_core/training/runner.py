@@ -71,6 +71,20 @@ class Trainer:
         if "style" in ck:
             self.style.load_state_dict(ck["style"])
         self.obs = self.env.observe()
+        self._truncate_log()
+
+    def _truncate_log(self) -> None:
+        """Drop learning-curve rows logged after the resume point (an interrupted run's last
+        iterations are redone), so the CSV has each iteration once."""
+        path = self.run_dir / "progress.csv"
+        if not path.is_file():
+            return
+        with open(path, newline="") as f:
+            rows = list(csv.DictReader(f))
+        with open(path, "w", newline="") as f:
+            w = csv.DictWriter(f, CSV_FIELDS, extrasaction="ignore")
+            w.writeheader()
+            w.writerows(r for r in rows if int(r["iteration"]) <= self.iteration)
 
     def _init_from(self, path: str) -> None:
         src, _, _ = load_policy(path)
