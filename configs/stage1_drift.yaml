@@ -18,6 +18,10 @@ env:
     mplus_prob: 0.3
     # joystick_upper (added at 4M samples, on resume): what an FSM's combine(clip, joystick) gives
     mask_presets: [full, full, root, root, root, root, joystick_upper, joystick_upper, proprio, proprio_fk, keypoints]
+# network.log_std -2.0 -> -2.9 (the paper's value; added at 8.7M samples, on resume): joints the
+# directive does not give use ASE's absolute mapping (scale up to pi), where exp(-2) explored with
+# 0.42 rad of noise: under a joystick directive the policy shuffled instead of walking.
+network: {log_std: -2.9}
 ppo: {steps_per_env: 32, epochs: 5, minibatch: 1024, lr: 0.0002, desired_kl: 0.01}
 run: {name: stage1_drift, max_wall_s: 9000, save_every: 10, eval_every: 10, eval_clips: 16, eval_steps: 150,
       torch_threads: 2, init_from: checkpoints/mhc_policy.pt}

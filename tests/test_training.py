@@ -113,3 +113,11 @@ def test_resume_after_a_kill_logs_each_iteration_once(tmp_path):
     rows = _rows(run)
     assert [r["iteration"] for r in rows] == ["1", "2", "3", "4"]
     assert [r["reward"] for r in rows] == [r["reward"] for r in _rows(tmp_path / "straight")]
+
+
+def test_a_changed_log_std_wins_over_the_warm_start(tmp_path):
+    Trainer(_small(8 * 16), tmp_path / "first").train(progress=False)
+    cfg = _small(8 * 16)
+    cfg = dataclasses.replace(cfg, network=dataclasses.replace(cfg.network, log_std=-2.9),
+                              run=dataclasses.replace(cfg.run, init_from=str(tmp_path / "first" / "policy.pt")))
+    assert torch.allclose(Trainer(cfg, tmp_path / "second").model.log_std, torch.tensor(-2.9))

@@ -50,6 +50,9 @@ class Trainer:
             self._load_resume()
         elif cfg.run.init_from:
             self._init_from(cfg.run.init_from)
+        # The exploration noise is configuration: a warm start or a resumed run with a changed
+        # network.log_std explores with the new value (a no-op when it is unchanged).
+        self.model.log_std.fill_(cfg.network.log_std)
         (self.run_dir / "config.json").write_text(json.dumps(dataclasses.asdict(cfg), indent=2))
 
     # -- persistence -----------------------------------------------------------------------
