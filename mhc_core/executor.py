@@ -172,7 +172,7 @@ class MHCExecutor:
             self._flip = np.where(raw != self._fallen, self._flip + 1, 0)
             changed = self._flip >= EVENT_PERSIST_STEPS
             for i in range(self.n):
-                if self._step[i] == self.env.length[i] and self._active[i] is not None:
+                if self._active[i] is not None and self._step[i] == min(self._active[i].playing_length, self.env.length[i]):
                     events[i].add("clip_finished")
                 if changed[i]:
                     events[i].add("got_up" if self._fallen[i] else "fallen")

@@ -171,3 +171,14 @@ def test_combination_with_an_updated_joystick_part_keeps_playing_its_clip(ex):
     assert ex.env.t[0] == 30
     ex.execute(combine(clip("Atk_SlashRight"), joystick(0.5, 0.2)), 0.1)  # a new clip restarts
     assert ex.env.t[0] == 3
+
+
+def test_clip_finished_fires_when_the_clip_part_of_a_combination_ends(ex):
+    ex.reset()
+    slash = clip("Atk_SlashRight", start=1.5)
+    walk_and_slash = combine(slash, joystick(0.5, 0.0, seconds=10.0))
+    assert walk_and_slash.length == joystick(0.5, 0.0, seconds=10.0).length
+    assert walk_and_slash.playing_length == slash.length
+    assert "clip_finished" not in ex.execute(walk_and_slash, slash.duration - 0.2).events
+    assert "clip_finished" in ex.execute(walk_and_slash, 0.4).events
+    assert joystick(0.5, 0.0, seconds=2.0).playing_length == 60

@@ -67,6 +67,13 @@ class Directive:
     def duration(self) -> float:
         return self.length / self.fps
 
+    @property
+    def playing_length(self) -> int:
+        """Steps until the directive's time-varying content ends: a combination of a clip and a
+        joystick (constant over time, its length arbitrary) has finished when the clip has."""
+        varying = [p.length for p in self.parts if len(p.values) > 1 and np.ptp(p.values, axis=0).any()]
+        return min(self.length, max(varying)) if varying else self.length
+
     def field(self, name: str) -> np.ndarray:
         return self.values[:, LAYOUT.slices[name]]
 
