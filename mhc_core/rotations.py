@@ -92,6 +92,20 @@ def yaw_quat(yaw: np.ndarray) -> np.ndarray:
     return np.stack([z, z, np.sin(yaw / 2), np.cos(yaw / 2)], axis=-1)
 
 
+def yaw_turn(yaw: np.ndarray) -> np.ndarray:
+    """Rotations about the vertical axis as unit complex numbers, for `turn_xy`."""
+    return np.cos(yaw) + 1j * np.sin(yaw)
+
+
+def turn_xy(v: np.ndarray, turn: np.ndarray) -> np.ndarray:
+    """Rotate float64 vectors v (..., 3) about the vertical axis in place and return v. Their
+    (x, y) taken as complex numbers are multiplied by `turn` (broadcast against v[..., 0]): one
+    numpy call instead of the half-dozen of a real 2D rotation or a quaternion product."""
+    xy = v[..., :2].view(np.complex128)[..., 0]
+    xy *= turn
+    return v
+
+
 def heading(q: np.ndarray) -> np.ndarray:
     """Yaw of the rotated x axis projected on the ground plane."""
     fwd = quat_rotate(q, np.broadcast_to([1.0, 0.0, 0.0], q.shape[:-1] + (3,)))

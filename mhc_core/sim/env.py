@@ -16,9 +16,9 @@ from mhc_core.motion.library import MotionLibrary, load_library
 from mhc_core.sim.actions import ActionConfig, ActionMap
 from mhc_core.sim.character import PhysicsConfig, build_model
 from mhc_core.sim.fallen import FallenPool
-from mhc_core.sim.observations import PROPRIO_SIZE, directive_relative, proprioception
+from mhc_core.sim.observations import OBS_STEP, PROPRIO_SIZE, directive_window, proprioception
 from mhc_core.sim.physics import BatchedPhysics, BodyState
-from mhc_core.sim.rewards import RewardConfig, energy_cost, tracking_reward
+from mhc_core.sim.rewards import RewardConfig, energy_cost, per_body_all, per_body_sum, tracking_reward
 from mhc_core.skeleton import BODY_INDEX, BODY_NAMES
 
 # Bodies allowed on the ground: feet, and the props' frames (the sword's is at its tip).
@@ -56,7 +56,7 @@ class EnvConfig:
 
     @property
     def obs_size(self) -> int:
-        return PROPRIO_SIZE + len(OBS_INDEX) * (len(self.window) + 1)
+        return PROPRIO_SIZE + OBS_STEP * (len(self.window) + 1)
 
 
 @dataclass
@@ -95,6 +95,7 @@ class MHCEnv:
         self.blowups = 0
         self._fall_ids = np.array([BODY_INDEX[b] for b in FALL_HEIGHT])
         self._fall_h = np.array(list(FALL_HEIGHT.values()))
+        self._window = np.asarray(cfg.window)
         self.state: BodyState | None = None
 
     def close(self) -> None:
@@ -124,7 +125,7 @@ class MHCEnv:
     def set_directive(self, i: int, d: Directive) -> None:
         """Give humanoid i a new directive, starting at its first step (does not move the humanoid)."""
         L = min(d.length, self.max_len)
-        self.values[i, :L] = d.values[:L]
+        self.values[i, :L] = d.values[:L]  # zero where masked (a Directive's are): observe() relies on it
         self.values[i, L:] = d.values[L - 1]  # hold the last step: the window looks past the end
         self.mask[i] = d.mask
         self.length[i] = L
@@ -163,12 +164,18 @@ class MHCEnv:
 
     # -- observation -----------------------------------------------------------------------
     def observe(self) -> np.ndarray:
-        s = self.state
-        idx = self.t[:, None] + np.asarray(self.cfg.window)[None, :]
-        rows = self.values[np.arange(self.n)[:, None], idx]
-        window = directive_relative(rows, self.mask, s.body_pos[:, 0], s.body_rot[:, 0])[:, :, OBS_INDEX]
-        mask = self.mask[:, OBS_INDEX].astype(np.float32)
-        return np.concatenate([proprioception(s), window.reshape(self.n, -1), mask], axis=1)
+        return self._observe(self.state, np.arange(self.n))
+
+    def _observe(self, s: BodyState, ids: np.ndarray) -> np.ndarray:
+        """Observations of humanoids `ids`, whose rows `s` holds, written into one float32 array."""
+        n, k = len(ids), len(self._window)
+        obs = np.empty((n, self.cfg.obs_size), np.float32)
+        proprioception(s, obs[:, :PROPRIO_SIZE])
+        rows = self.values[ids[:, None], self.t[ids, None] + self._window]
+        mask = self.mask[ids]
+        directive_window(rows, mask, s, obs[:, PROPRIO_SIZE:-OBS_STEP].reshape(n, k, OBS_STEP))
+        obs[:, -OBS_STEP:] = mask[:, OBS_INDEX]
+        return obs
 
     def reference(self, offset: int = 0) -> np.ndarray:
         """Directive rows at each humanoid's t + offset, (N, D) world frame."""
@@ -181,12 +188,12 @@ class MHCEnv:
     def drifted(self, s: BodyState, ref: np.ndarray) -> np.ndarray:
         """Whether each humanoid is further from its directive's given positions than allowed."""
         sl = LAYOUT.slices
-        nb = s.body_pos.shape[1]
-        given = self.mask[:, sl["global_pos"]].reshape(self.n, nb, 3).all(-1)
-        d = np.linalg.norm(s.body_pos - ref[:, sl["global_pos"]].reshape(self.n, nb, 3), axis=-1)
+        ref = np.asarray(ref, np.float64)  # exact, and same-type arithmetic is faster
+        given = per_body_all(self.mask[:, sl["global_pos"]])
+        d = np.sqrt(per_body_sum((s.body_pos.reshape(self.n, -1) - ref[:, sl["global_pos"]]) ** 2))
         n_given = given.sum(1)
         body_err = (d * given).sum(1) / np.maximum(n_given, 1)
-        root_err = np.linalg.norm(s.body_pos[:, 0, :2] - ref[:, sl["root_xy"]], axis=-1)
+        root_err = np.sqrt(((s.body_pos[:, 0, :2] - ref[:, sl["root_xy"]]) ** 2).sum(-1))
         root_given = self.mask[:, sl["root_xy"]].all(1)
         return np.where(n_given > 0, body_err > self.cfg.max_body_error,
                         root_given & (root_err > self.cfg.max_root_error))
@@ -226,7 +233,7 @@ class MHCEnv:
         self.t = np.minimum(self.t, self.length)  # without auto-reset a finished directive holds its last step
         self.episode_return += reward
 
-        obs = self.observe()
+        obs = self._observe(s, np.arange(self.n))
         final_obs = obs
         info = {"track": track, "terms": terms, "energy": energy, "fallen": fallen, "blowups": self.blowups,
                 "pre_reset_state": s}  # the BodyState before any auto-reset (style reward)
@@ -236,8 +243,10 @@ class MHCEnv:
             info["episode_return"] = self.episode_return[ids].copy()
             info["episode_length"] = self.t[ids].copy()
             info["episode_terminated"] = terminated[ids].copy()
-            final_obs = obs.copy()
             self._reset_ids(ids)
-            self.state = self.physics.read()
-            obs = self.observe()
+            # Only the reset rows changed: read and observe those alone.
+            fresh = self.physics.read(ids)
+            self.state = s.with_rows(ids, fresh)
+            obs = obs.copy()
+            obs[ids] = self._observe(fresh, ids)
         return StepOutput(obs, reward.astype(np.float32), terminated, truncated, final_obs, info)

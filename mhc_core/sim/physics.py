@@ -1,12 +1,13 @@
 """N humanoids in one (N, nstate) array, stepped by persistent `mujoco.rollout` threads.
 
-After each control step, body positions and orientations come from an exact kinematics pass
-(3 us per humanoid); body velocities and actuator forces from the frame sensors of the last
-substep (one physics substep old, which only velocities tolerate).
+After each control step, body positions, orientations and rotation matrices come from an exact
+kinematics pass (3 us per humanoid); body velocities and actuator forces from the frame sensors
+of the last substep (one physics substep old, which only velocities tolerate).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
+from functools import cached_property
 
 import mujoco
 import numpy as np
@@ -21,7 +22,10 @@ BLOWUP_QVEL = 1e3  # rad/s or m/s: anything beyond is a diverged simulation
 
 @dataclass
 class BodyState:
-    """Per-humanoid kinematic readout, float64, xyzw quaternions."""
+    """Per-humanoid kinematic readout, float64, xyzw quaternions.
+
+    The rotation matrices and the heading frame are derived once here and shared by the
+    observations, the rewards and the terminations (each converted quaternions on its own before)."""
 
     qpos: np.ndarray  # (N, 38)
     qvel: np.ndarray  # (N, 37)
@@ -30,6 +34,30 @@ class BodyState:
     body_linvel: np.ndarray  # (N, 17, 3)
     body_angvel: np.ndarray  # (N, 17, 3)
     actuator_force: np.ndarray  # (N, 31)
+    body_mat: np.ndarray | None = None  # (N, 17, 3, 3); from body_rot when not given (MuJoCo's xmat in read())
+
+    def __post_init__(self):
+        if self.body_mat is None:
+            self.body_mat = R.quat_to_matrix(self.body_rot)
+
+    @cached_property
+    def heading_turn(self) -> np.ndarray:
+        """(N,) complex: the rotation by minus each root's heading (world -> heading frame), for R.turn_xy."""
+        fwd = self.body_mat[:, 0, :, 0]  # the root's x axis
+        return R.yaw_turn(-np.arctan2(fwd[:, 1], fwd[:, 0]))
+
+    @cached_property
+    def local_pos(self) -> np.ndarray:
+        """(N, 17, 3) body positions relative to the root, in its heading frame (q^l)."""
+        return R.turn_xy(self.body_pos - self.body_pos[:, :1], self.heading_turn[:, None])
+
+    def with_rows(self, ids: np.ndarray, rows: "BodyState") -> "BodyState":
+        """A copy with rows `ids` replaced by `rows` (the state after some humanoids reset)."""
+        def put(a, b):
+            a = a.copy()
+            a[ids] = b
+            return a
+        return BodyState(*(put(getattr(self, f.name), getattr(rows, f.name)) for f in fields(self)))
 
 
 class BatchedPhysics:
@@ -40,6 +68,8 @@ class BatchedPhysics:
         self.layout: SensorLayout = sensor_layout()
         self._datas = [mujoco.MjData(model) for _ in range(self.nthread)]
         self._kin = mujoco.MjData(model)
+        # Views into _kin's buffers, made once: each attribute access builds a new array (~0.3 us).
+        self._kin_io = (self._kin.qpos, self._kin.xpos[1:], self._kin.xquat[1:], self._kin.xmat[1:])
         self._rollout = rollout.Rollout(nthread=self.nthread) if self.nthread > 1 else None
         self.state = np.zeros((n, self.nstate))
         # skip_checks: our shapes are fixed, so the wrapper's checks (80 us a call) and allocations go
@@ -96,19 +126,24 @@ class BatchedPhysics:
         bad |= self.state[:, 0] < t_before + 0.5 * self.cfg.control_dt
         return bad
 
-    def read(self) -> BodyState:
-        n, d, lay = self.n, self._kin, self.layout
+    def read(self, ids: np.ndarray | None = None) -> BodyState:
+        """The state of all humanoids, or of rows `ids` only (after a partial reset)."""
+        ids = np.arange(self.n) if ids is None else np.asarray(ids)
+        n, lay = len(ids), self.layout
         pos = np.empty((n, 17, 3))
         quat = np.empty((n, 17, 4))
-        qpos = self.qpos
-        for i in range(n):
-            d.qpos[:] = qpos[i]
-            mujoco.mj_kinematics(self.model, d)
-            pos[i] = d.xpos[1:]
-            quat[i] = d.xquat[1:]
-        s = self._sensors
+        mat = np.empty((n, 17, 9))
+        qpos = self.state[ids, self._qpos]
+        d_qpos, d_xpos, d_xquat, d_xmat = self._kin_io
+        for k in range(n):
+            d_qpos[:] = qpos[k]
+            mujoco.mj_kinematics(self.model, self._kin)
+            pos[k] = d_xpos
+            quat[k] = d_xquat
+            mat[k] = d_xmat
+        s = self._sensors[ids]
         return BodyState(
-            qpos=qpos.copy(), qvel=self.qvel.copy(), body_pos=pos, body_rot=R.from_wxyz(quat),
+            qpos=qpos, qvel=self.state[ids, self._qvel], body_pos=pos, body_rot=R.from_wxyz(quat),
             body_linvel=s[:, lay.linvel].reshape(n, 17, 3), body_angvel=s[:, lay.angvel].reshape(n, 17, 3),
-            actuator_force=s[:, lay.actuator_force].copy(),
+            actuator_force=s[:, lay.actuator_force], body_mat=mat.reshape(n, 17, 3, 3),
         )
