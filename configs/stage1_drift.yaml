@@ -24,4 +24,4 @@ env:
 network: {log_std: -2.9}
 ppo: {steps_per_env: 32, epochs: 5, minibatch: 1024, lr: 0.0002, desired_kl: 0.01}
 run: {name: stage1_drift, max_wall_s: 9000, save_every: 10, eval_every: 10, eval_clips: 16, eval_steps: 150,
-      torch_threads: 2, init_from: checkpoints/mhc_policy.pt}
+      torch_threads: 2, init_from: runs/stage1_locomotion/policy.pt}  # step 2 (it was shipped then, as checkpoints/mhc_policy.pt)
