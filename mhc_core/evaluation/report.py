@@ -191,13 +191,23 @@ def _videos(res, d: Path, seconds: float, progress: bool) -> list[str]:
     return lines
 
 
+def _shown(d: Path) -> str:
+    """The results folder as a reader of the committed report can find it: relative to the repository."""
+    from mhc_core.paths import REPO_ROOT
+
+    try:
+        return str(d.resolve().relative_to(REPO_ROOT))
+    except ValueError:
+        return str(d)
+
+
 def write_report(d: str | Path, videos: bool = True, video_seconds: float = 4.0, progress: bool = True) -> Path:
     d = Path(d)
     res = load_results(d)
     if not res:
         raise FileNotFoundError(f"no suite results in {d}")
     L = ["# MHC evaluation report", "",
-         f"Generated {time.strftime('%Y-%m-%d %H:%M')} by `mhc eval report` from `{d}`. Definitions: docs/evaluation.md. "
+         f"Generated {time.strftime('%Y-%m-%d %H:%M')} by `mhc eval report` from `{_shown(d)}`. Definitions: docs/evaluation.md. "
          "E_mpjpe is root-relative, over the joints the directive selects; success = fewer than 10% failed frames "
          "(25% for catch-up), a frame failing when its largest joint error exceeds 1 m. "
          "The paper's numbers come from Isaac Gym with its own training budget; ours from MuJoCo with ours. "
