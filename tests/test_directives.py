@@ -73,3 +73,23 @@ def test_joystick_upper_preset_is_what_combine_of_a_clip_and_a_joystick_gives():
 
     d = combine(clip("Atk_SlashRight"), joystick(1.0, 0.5))
     assert (d.mask == preset("joystick_upper")).all()
+
+
+def test_bank_draw_is_place_then_with_mask_without_the_directive_objects(lib):
+    from mhc_core.directives.episodes import ClipDirectives, DirectiveBank, EpisodeConfig, place, sample_mask
+    from mhc_core.directives.layout import LAYOUT
+
+    cfg = EpisodeConfig()
+    bank = DirectiveBank(ClipDirectives(lib), cfg, np.random.default_rng(0), size=4)
+    for seed in range(6):
+        start = bank.draw(np.random.default_rng(seed), cfg)
+        rng = np.random.default_rng(seed)  # the same draws, the slow way
+        d = bank.items[int(rng.integers(len(bank.items)))]
+        yaw = rng.uniform(-np.pi, np.pi)
+        mask, label = sample_mask(rng, cfg)
+        ref = place(d, yaw, d.values[0, LAYOUT.slices["root_xy"]]).with_mask(mask, label=label)
+        assert np.array_equal(start.values, ref.values) and start.values.dtype == ref.values.dtype
+        assert np.array_equal(start.mask, ref.mask) and start.label == ref.label
+        # numpy's vectorised sin/cos may differ in the last bit from its one-element path
+        assert np.allclose(start.qpos0, ref.qpos[0], rtol=0, atol=1e-12)
+        assert np.allclose(start.qvel0, ref.qvel[0], rtol=0, atol=1e-12)

@@ -117,8 +117,27 @@ class DirectiveBank:
         self.seeds = list(seeds)
         self.items = [self.items[i] if i not in changed else self._make(s) for i, s in enumerate(seeds)]
 
-    def draw(self, rng: np.random.Generator, episode_cfg: EpisodeConfig) -> Directive:
+    def draw(self, rng: np.random.Generator, episode_cfg: EpisodeConfig) -> EpisodeStart:
+        """An entry at a fresh random yaw (about its own first root position) with a fresh mask.
+
+        What place(d, yaw, d's start).with_mask(mask) gives, without building Directive objects:
+        a reset needs only the masked values and the first frame's pose (the bank's entries were
+        validated when made), and transforming all frames' qpos cost ~1 ms per reset."""
         d = self.items[int(rng.integers(len(self.items)))]
         yaw = rng.uniform(-np.pi, np.pi) if episode_cfg.random_yaw else 0.0
         mask, label = sample_mask(rng, episode_cfg)
-        return place(d, yaw, d.values[0, LAYOUT.slices["root_xy"]]).with_mask(mask, label=label)
+        pivot = d.values[0, LAYOUT.slices["root_xy"]].astype(np.float64)
+        mask = d.mask & mask
+        values = np.where(mask, transform_values(d.values, yaw, pivot, np.zeros(2)), np.float32(0))
+        return EpisodeStart(values, mask, label, transform_qpos(d.qpos[:1], yaw, pivot, np.zeros(2))[0],
+                            transform_qvel(d.qvel[:1], yaw)[0])
+
+
+@dataclass(frozen=True)
+class EpisodeStart:
+    """A training episode's directive as the environment stores it, and the pose it starts in."""
+    values: np.ndarray  # (L, D) float32, world frame, zero where masked
+    mask: np.ndarray  # (D,) bool
+    label: str
+    qpos0: np.ndarray  # (38,)
+    qvel0: np.ndarray  # (37,)

@@ -124,13 +124,16 @@ class MHCEnv:
     # -- directives ------------------------------------------------------------------------
     def set_directive(self, i: int, d: Directive) -> None:
         """Give humanoid i a new directive, starting at its first step (does not move the humanoid)."""
-        L = min(d.length, self.max_len)
-        self.values[i, :L] = d.values[:L]  # zero where masked (a Directive's are): observe() relies on it
-        self.values[i, L:] = d.values[L - 1]  # hold the last step: the window looks past the end
-        self.mask[i] = d.mask
+        self._write_directive(i, d.values, d.mask, d.label)
+
+    def _write_directive(self, i: int, values: np.ndarray, mask: np.ndarray, label: str) -> None:
+        L = min(len(values), self.max_len)
+        self.values[i, :L] = values[:L]  # zero where masked (a Directive's are): observe() relies on it
+        self.values[i, L:] = values[L - 1]  # hold the last step: the window looks past the end
+        self.mask[i] = mask
         self.length[i] = L
         self.t[i] = 0
-        self.labels[i] = d.label
+        self.labels[i] = label
 
     # -- reset -----------------------------------------------------------------------------
     def reset(self) -> np.ndarray:
@@ -143,12 +146,12 @@ class MHCEnv:
         qvel = np.zeros((len(ids), self.model.nv))
         self.bank.refresh(int(self.rng.binomial(len(ids), self.cfg.bank_refresh)))
         for k, i in enumerate(ids):
-            d = self.bank.draw(self.rng, self.cfg.episode)
-            self.set_directive(i, d)
-            qpos[k], qvel[k] = d.qpos[0], d.qvel[0]
+            start = self.bank.draw(self.rng, self.cfg.episode)
+            self._write_directive(i, start.values, start.mask, start.label)
+            qpos[k], qvel[k] = start.qpos0, start.qvel0
             self.grace[i] = 0
             if self.fallen_pool is not None and self.rng.random() < self.cfg.fallen_init_prob:
-                qpos[k], qvel[k] = self.fallen_pool.sample(self.rng, d.qpos[0, :2])
+                qpos[k], qvel[k] = self.fallen_pool.sample(self.rng, start.qpos0[:2])
                 self.grace[i] = self.cfg.getup_grace_steps
         self.physics.set_state(ids, qpos, qvel)
         self.fallen_steps[ids] = 0
