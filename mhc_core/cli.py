@@ -195,10 +195,6 @@ def curves(csvs, out, x_axis):
     click.echo(f"wrote {plot_curves([Path(c) for c in csvs], Path(out), x_axis)}")
 
 
-if __name__ == "__main__":
-    main()
-
-
 # --------------------------------------------------------------------------------------- bench
 @main.group()
 def bench():
@@ -222,6 +218,55 @@ def bench_env_cmd(n_envs, substeps, steps, as_json):
         cfg = dataclasses.replace(cfg, physics=dataclasses.replace(cfg.physics, substeps=substeps))
     r = bench_env(cfg, steps=steps)
     _emit(r, as_json, [f"{k}: {v}" for k, v in r.items()])
+
+
+def _comma_list(kind, low, high):
+    """A click callback: comma-separated numbers of `kind` in [low, high), or None."""
+    def parse(ctx, param, value):
+        if value is None:
+            return None
+        try:
+            numbers = tuple(kind(v) for v in value.split(",") if v.strip())
+        except ValueError:
+            raise click.BadParameter(f"expected comma-separated numbers, got {value!r}")
+        if not numbers or not all(low <= n < high for n in numbers):
+            raise click.BadParameter(f"expected numbers in [{low}, {high}), got {value!r}")
+        return numbers
+    return parse
+
+
+@bench.command("solver")
+@click.option("--sizes", callback=_comma_list(int, 10, float("inf")), default=None,
+              help="core-state counts, comma-separated (default 1000,10000,100000,1000000)")
+@click.option("--worlds", default=None,
+              help="goal (episodes end at the goal), stay (they never end), comma-separated "
+                   "(default goal,stay)")
+@click.option("--gammas", callback=_comma_list(float, 1e-9, 1.0), default=None,
+              help="discounts, comma-separated (default 0.99,0.999)")
+@click.option("--wide-actions", type=click.IntRange(min=0), default=None,
+              help="actions of the one extra MDP (default 16; 0: none)")
+@click.option("--quick", is_flag=True, help="sizes 1000,10000 and VI capped at 10 s: a smoke run")
+@click.option("--dim", type=click.IntRange(min=1), default=None, help="features (default 3)")
+@click.option("--eps", type=click.FloatRange(min=0, min_open=True), default=None,
+              help="solve tolerance: max |V - V*| (default 1e-3)")
+@click.option("--vi-max-seconds", type=click.FloatRange(min=0, min_open=True), default=None,
+              help="cap on each value-iteration run (default 120, --quick 10)")
+@click.option("--json", "as_json", is_flag=True, help="one JSON object per line")
+def bench_solver_cmd(sizes, worlds, gammas, wide_actions, quick, dim, eps, vi_max_seconds,
+                     as_json):
+    """DAC-MDP build and solve: policy iteration vs value iteration, times and value errors."""
+    from planning.bench_solver import BenchConfig, format_row, run_bench
+
+    given = {"sizes": sizes, "gammas": gammas, "wide_actions": wide_actions, "dim": dim,
+             "eps": eps, "vi_max_seconds": vi_max_seconds,
+             "worlds": None if worlds is None else tuple(w.strip() for w in worlds.split(","))}
+    overrides = {name: value for name, value in given.items() if value is not None}
+    try:
+        config = BenchConfig.quick(**overrides) if quick else BenchConfig(**overrides)
+    except ValueError as exc:
+        raise click.UsageError(str(exc))
+    for row in run_bench(config):
+        click.echo(json.dumps(row) if as_json else format_row(row))
 
 
 @bench.command("executor")
@@ -270,3 +315,7 @@ def train(config_path, out, resume, smoke):
     trainer = Trainer(cfg, run_dir, resume=resume)
     trainer.train()
     click.echo(f"run directory: {run_dir}")
+
+
+if __name__ == "__main__":
+    main()

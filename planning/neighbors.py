@@ -3,7 +3,7 @@
 scipy's cKDTree, chosen by measurement: 8 per-action trees over 100k tuples x 8 features,
 queried with 100k points at k=5, took 10.0 s (1 worker) / 5.9 s (2 workers) against 17.9 s for
 sklearn's kd_tree, 28.7 s for its ball_tree and 13.2 s for brute force (bench/bench_dacmdp.py
---nn reproduces it).
+reproduces it).
 """
 from __future__ import annotations
 

@@ -5,7 +5,9 @@
 - corridor: positions 0..length, a small reward at the left end and a large one at the right;
   the discount decides which end is worth walking to.
 - random_walks: continuous d-dimensional states, one random direction per action, a goal ball;
-  a stand-in for dense motion data at benchmark scale.
+  a stand-in for dense motion data at benchmark scale. Reaching the ball ends the episode, or
+  (goal_ends_episode=False) pays every step spent inside it, which makes a task without an
+  end: values then settle only over ~1/(1 - gamma) steps.
 Data come from uniformly random states and actions, as the DAC-MDP's offline setting allows.
 """
 from __future__ import annotations
@@ -52,7 +54,7 @@ def corridor(length: int = 14, n: int = 2000, small_reward: float = 1.0,
 
 
 def random_walks(n: int, d: int = 8, n_actions: int = 8, step: float = 0.05,
-                 seed: int = 0) -> TransitionDataset:
+                 seed: int = 0, goal_ends_episode: bool = True) -> TransitionDataset:
     """States in [0, 1]^d; each action moves along its own random unit direction, with noise."""
     rng = np.random.default_rng(seed)
     directions = rng.normal(size=(n_actions, d))
@@ -60,8 +62,9 @@ def random_walks(n: int, d: int = 8, n_actions: int = 8, step: float = 0.05,
     s = rng.random((n, d))
     a = rng.integers(n_actions, size=n)
     s2 = np.clip(s + step * directions[a] + 0.2 * step * rng.normal(size=(n, d)), 0, 1)
-    done = np.linalg.norm(s2 - 0.9, axis=1) < 0.1 * np.sqrt(d / 2)
-    r = np.where(done, 10.0, -0.1)
+    in_goal = np.linalg.norm(s2 - 0.9, axis=1) < 0.1 * np.sqrt(d / 2)
+    r = np.where(in_goal, 10.0, -0.1)
+    done = in_goal if goal_ends_episode else np.zeros(n, dtype=bool)
     return TransitionDataset(s=s, a=a, r=r, s2=s2, done=done,
                              action_names=[f"a{i}" for i in range(n_actions)],
                              feature_names=[f"f{i}" for i in range(d)])

@@ -177,3 +177,20 @@ def test_config_validation():
         DACMDPConfig(weighting="gaussian")
     with pytest.raises(ValueError, match="gamma"):
         DACMDPConfig(gamma=1.0)
+
+
+def test_z_order_is_a_local_permutation():
+    from planning.dacmdp import _z_order
+
+    rng = np.random.default_rng(0)
+    points = np.unique(rng.random((5000, 3)), axis=0)  # lexicographic, as build_mdp has them
+    order = _z_order(points)
+    assert np.array_equal(np.sort(order), np.arange(len(points)))
+
+    def mean_step(p):
+        return np.linalg.norm(np.diff(p, axis=0), axis=1).mean()
+    assert mean_step(points[order]) < 0.3 * mean_step(points)  # neighbours follow neighbours
+    square = np.array([[1.0, 1.0], [0.0, 1.0], [1.0, 0.0], [0.0, 0.0]])
+    assert _z_order(square).tolist() == [3, 1, 2, 0]  # (0,0) (0,1) (1,0) (1,1): a Z on its side
+    flat = np.column_stack([rng.random(10), np.zeros(10)])  # a constant feature is no error
+    assert sorted(_z_order(flat)) == list(range(10))

@@ -126,3 +126,129 @@ def test_value_iteration_reports_non_convergence():
     mdp = random_mdp(S=30, A=2, k=3, seed=0)
     sol = value_iteration(mdp, 0.99, eps=1e-9, max_iter=5)
     assert not sol.converged and sol.iterations == 5
+
+
+# -- against an independent solver (pymdptoolbox, a test dependency) --------------------------
+
+def toolbox_mdps():
+    """Small random MDPs, a few seeds, and one DAC-MDP: the MDP objects both solvers get."""
+    mdps = [(f"random seed {seed}", random_mdp(S=40, A=3, k=4, seed=seed)) for seed in range(3)]
+    dac = build_mdp(random_walks(300, d=2, n_actions=3, seed=5), DACMDPConfig())
+    return mdps + [("dac-mdp", dac)]
+
+
+@pytest.mark.parametrize("gamma", [0.9, 0.99, 0.999])
+def test_values_agree_with_pymdptoolbox(gamma):
+    from planning.bench_solver import toolbox_values
+
+    for name, mdp in toolbox_mdps():
+        reference = toolbox_values(mdp, gamma)
+        assert reference.shape == (mdp.n_states,), name
+        for sol in (value_iteration(mdp, gamma, eps=1e-7), policy_iteration(mdp, gamma),
+                    policy_iteration(mdp, gamma, eps=1e-6)):
+            assert sol.converged, (name, sol.method)
+            np.testing.assert_allclose(sol.V, reference, atol=1e-6, rtol=0,
+                                       err_msg=f"{name}, {sol.method}")
+
+
+def test_toolbox_arrays_are_our_model():
+    from planning.bench_solver import toolbox_arrays
+
+    mdp = random_mdp(S=7, A=3, k=4, seed=1)
+    P, R = toolbox_arrays(mdp)
+    dense_P, dense_R = dense(mdp)  # np.add.at: repeated successors add up
+    assert len(P) == 3 and R.shape == (7, 3)
+    for a in range(3):
+        np.testing.assert_allclose(P[a].toarray(), dense_P[:, a, :], atol=1e-15)
+    np.testing.assert_allclose(R, dense_R, atol=1e-15)
+
+
+def test_toolbox_refuses_large_mdps():
+    from planning.bench_solver import TOOLBOX_MAX_STATES, toolbox_values
+
+    mdp = random_mdp(S=TOOLBOX_MAX_STATES + 1, A=2, k=2, seed=0)
+    with pytest.raises(ValueError, match="dense"):
+        toolbox_values(mdp, 0.9)
+
+
+# -- policy iteration's inexact evaluations and stopping rule ---------------------------------
+
+def test_eps_bounds_the_value_error_of_policy_iteration():
+    mdp = build_mdp(random_walks(3000, d=3, n_actions=4, seed=6), DACMDPConfig())
+    gamma = 0.999
+    exact = policy_iteration(mdp, gamma, linear_solver="direct")
+    for eps in (1e-1, 1e-3):
+        sol = policy_iteration(mdp, gamma, eps=eps)
+        assert sol.converged and sol.residual <= eps * (1 - gamma)
+        assert np.max(np.abs(sol.V - exact.V)) <= eps
+
+
+def test_inexact_evaluations_save_linear_iterations(monkeypatch):
+    from planning import solve as solve_module
+
+    mdp = build_mdp(random_walks(4000, d=3, n_actions=4, seed=2), DACMDPConfig())
+    inexact = policy_iteration(mdp, 0.999)
+    monkeypatch.setattr(solve_module, "INEXACT_FORCING", 0.0)  # every evaluation exact
+    exact = policy_iteration(mdp, 0.999)
+    np.testing.assert_allclose(inexact.V, exact.V, atol=1e-8)
+    assert inexact.residual < 1e-8 and exact.residual < 1e-8
+    assert inexact.linear_iterations < 0.7 * exact.linear_iterations
+
+
+def test_evaluations_are_exact_after_inexact_steps_run_out(monkeypatch):
+    from planning import solve as solve_module
+
+    tolerances = []
+    solve_system = solve_module._solve_system
+
+    def recording(*args):
+        tolerances.append(args[5])
+        return solve_system(*args)
+    monkeypatch.setattr(solve_module, "_solve_system", recording)
+    mdp = build_mdp(random_walks(4000, d=3, n_actions=4, seed=2), DACMDPConfig())
+    oracle = policy_iteration(mdp, 0.999, linear_solver="direct")
+    assert all(atol == 0 for atol in tolerances)  # a direct solve is exact from the start
+    for max_steps in (solve_module.INEXACT_MAX_STEPS, 2):
+        monkeypatch.setattr(solve_module, "INEXACT_MAX_STEPS", max_steps)
+        tolerances.clear()
+        sol = policy_iteration(mdp, 0.999)
+        assert sol.converged and sol.iterations == len(tolerances)
+        np.testing.assert_allclose(sol.V, oracle.V, atol=1e-8)
+        inexact = [atol > 0 for atol in tolerances]
+        assert inexact[-1] is False  # converged on an exact evaluation
+        assert inexact == sorted(inexact, reverse=True)  # never inexact again once exact
+        assert sum(inexact) > 2 if max_steps > 2 else sum(inexact) == 2
+
+
+def test_policy_system_is_i_minus_gamma_p_pi():
+    from planning.solve import policy_system
+
+    mdp = random_mdp(S=9, A=3, k=4, seed=8)
+    policy = np.random.default_rng(0).integers(3, size=9)
+    system, R_pi = policy_system(mdp, policy, 0.9)
+    P, R = dense(mdp)
+    np.testing.assert_allclose(system.toarray(), np.eye(9) - 0.9 * P[np.arange(9), policy],
+                               atol=1e-15)
+    np.testing.assert_allclose(R_pi, R[np.arange(9), policy], atol=1e-15)
+
+
+def test_bad_solver_arguments_are_refused():
+    from planning.solve import policy_system
+
+    mdp = random_mdp(S=10, A=2, k=2, seed=0)
+    with pytest.raises(ValueError, match="policy must be"):
+        policy_system(mdp, np.full(10, 2), 0.9)
+    with pytest.raises(ValueError, match="policy must be"):
+        policy_system(mdp, np.zeros(9, dtype=int), 0.9)
+    with pytest.raises(ValueError, match="eps"):
+        policy_iteration(mdp, 0.9, eps=-1.0)
+    with pytest.raises(ValueError, match="linear_solver"):
+        policy_iteration(mdp, 0.9, linear_solver="cg")
+    with pytest.raises(ValueError, match="max_seconds"):
+        value_iteration(mdp, 0.9, max_seconds=0)
+
+
+def test_value_iteration_stops_at_its_time_cap():
+    mdp = random_mdp(S=30, A=2, k=3, seed=0)
+    sol = value_iteration(mdp, 0.999, eps=1e-12, max_seconds=1e-9)  # over after one sweep
+    assert not sol.converged and sol.iterations == 1
