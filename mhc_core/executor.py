@@ -75,15 +75,14 @@ class MHCExecutor:
             # bf16 autocast re-casts every weight on each call: for a few rows fp32 is 4x faster
             self.model.actor.bf16 = False
         episode = dataclasses.replace(env_cfg.episode, length=int(max_directive_seconds * env_cfg.physics.control_hz))
-        cfg = dataclasses.replace(env_cfg, n_envs=n, auto_reset=False, terminate_on_fall=False, terminate_on_drift=False, episode=episode,
-                                  compute_rewards=False,
-                                  fallen_init_prob=0.0, bank_size=1, seed=seed, clips=None,
-                                  nthread=1 if n < 16 else env_cfg.nthread)
+        cfg = env_cfg.driven(n_envs=n, episode=episode, compute_rewards=False, seed=seed, clips=None,
+                             nthread=1 if n < 16 else env_cfg.nthread)
         self.env = MHCEnv(cfg, library=load_library())
         self.n, self.seed, self.record = n, seed, record
         self.control_dt = cfg.physics.control_dt
         self.rng = np.random.default_rng(seed)
         self._step = np.zeros(n, np.int64)
+        self._finish = np.zeros(n, np.int64)
         self._time = np.zeros(n)
         self.trajectories = [Trajectory(self.control_dt) for _ in range(n)]
         self.pool = FallenPool.get(self.env.model, cfg.physics)
@@ -145,6 +144,7 @@ class MHCExecutor:
         self.env.set_directive(i, d)
         self._active[i] = d
         self._step[i] = 0
+        self._finish[i] = min(d.playing_length, self.env.length[i])  # the step clip_finished fires at
 
     def execute_batch(self, directives: list[Directive], duration: float) -> list[StepResult]:
         """Each humanoid follows its directive for `duration` s. Passing the same directive object
@@ -172,7 +172,7 @@ class MHCExecutor:
             self._flip = np.where(raw != self._fallen, self._flip + 1, 0)
             changed = self._flip >= EVENT_PERSIST_STEPS
             for i in range(self.n):
-                if self._active[i] is not None and self._step[i] == min(self._active[i].playing_length, self.env.length[i]):
+                if self._active[i] is not None and self._step[i] == self._finish[i]:
                     events[i].add("clip_finished")
                 if changed[i]:
                     events[i].add("got_up" if self._fallen[i] else "fallen")

@@ -70,10 +70,8 @@ def load_controller(checkpoint: str | Path | None = None, baseline_name: str | N
 
 def eval_env_config(cfg: EnvConfig, batch: int, max_len: int, seed: int, threads: int) -> EnvConfig:
     """The controller's own physics, actions and window; evaluation's episode handling."""
-    return dataclasses.replace(
-        cfg, n_envs=batch, auto_reset=False, terminate_on_fall=False, terminate_on_drift=False, fallen_init_prob=0.0, bank_size=1,
-        compute_rewards=False, clips=None, nthread=threads, seed=seed,
-        episode=dataclasses.replace(cfg.episode, length=max(max_len, 2)))
+    return cfg.driven(n_envs=batch, compute_rewards=False, clips=None, nthread=threads, seed=seed,
+                      episode=dataclasses.replace(cfg.episode, length=max(max_len, 2)))
 
 
 def _case_row(case: S.Case, m, fallen: float) -> dict:

@@ -14,8 +14,7 @@ from mhc_core.sim.env import EnvConfig, MHCEnv
 
 class QuickEval:
     def __init__(self, env_cfg: EnvConfig, n_clips: int = 16, steps: int = 150):
-        cfg = dataclasses.replace(env_cfg, n_envs=1, auto_reset=False, terminate_on_fall=False, terminate_on_drift=False,
-                                  fallen_init_prob=0.0, bank_size=1, seed=0)
+        cfg = env_cfg.driven(n_envs=1, seed=0)
         probe = MHCEnv(cfg)
         lib = probe.lib
         probe.close()

@@ -5,6 +5,7 @@ executor alike. Episodes follow the paper's section 4.1 unless the caller sets d
 """
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -53,6 +54,13 @@ class EnvConfig:
     clips: tuple[str, ...] | None = None  # subset of the library; None = all 87
     nthread: int = 2
     seed: int = 0
+
+    def driven(self, **changes) -> "EnvConfig":
+        """This configuration as evaluation and the executor run it: the caller sets every
+        directive and pose and decides when an episode ends (no early termination, no auto-reset,
+        no fallen starts, a one-entry directive bank), with `changes` on top."""
+        return dataclasses.replace(self, auto_reset=False, terminate_on_fall=False, terminate_on_drift=False,
+                                   fallen_init_prob=0.0, bank_size=1, **changes)
 
     @property
     def obs_size(self) -> int:
