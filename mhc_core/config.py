@@ -69,6 +69,13 @@ def _coerce(typ, value):
         args = typing.get_args(typ)
         inner = args[0] if args else object
         return tuple(_coerce(inner, v) for v in value)
+    if origin is dict:
+        if value is None:
+            return None
+        if not isinstance(value, dict):
+            raise TypeError(f"expected a mapping, got {value!r}")
+        key_t, val_t = typing.get_args(typ) or (object, object)
+        return {_coerce(key_t, k): _coerce(val_t, v) for k, v in value.items()}
     if origin is typing.Union or origin is types.UnionType:
         args = [a for a in typing.get_args(typ) if a is not type(None)]
         return None if value is None else _coerce(args[0], value)

@@ -93,3 +93,35 @@ def test_bank_draw_is_place_then_with_mask_without_the_directive_objects(lib):
         # numpy's vectorised sin/cos may differ in the last bit from its one-element path
         assert np.allclose(start.qpos0, ref.qpos[0], rtol=0, atol=1e-12)
         assert np.allclose(start.qvel0, ref.qvel[0], rtol=0, atol=1e-12)
+
+
+def test_clip_weight_scale_multiplies_the_named_clips_weights(lib, tmp_path):
+    from mhc_core import config as config_io
+    from mhc_core.directives.episodes import scaled_weights
+    from mhc_core.motion.library import UnknownClipError
+    from mhc_core.training.config import TrainConfig
+
+    i = lib.index("RunForward")
+    w = scaled_weights(lib, {"RunForward": 3.0})
+    assert w.sum() == pytest.approx(1.0)
+    others = np.arange(len(lib.names)) != i
+    # the named clip's weight relative to every other clip's triples; the others keep their ratios
+    assert w[i] / w[others].sum() == pytest.approx(3 * lib.weights[i] / lib.weights[others].sum())
+    assert np.allclose(w[others] / w[others].sum(), lib.weights[others] / lib.weights[others].sum())
+    assert np.array_equal(scaled_weights(lib, None), lib.weights / lib.weights.sum())
+    with pytest.raises(UnknownClipError, match="env.clip_weight_scale: unknown clip 'RunFast'"):
+        scaled_weights(lib, {"RunFast": 2.0})
+    with pytest.raises(ValueError, match="RunForward.*>= 0"):
+        scaled_weights(lib, {"RunForward": -1.0})
+    # sampling follows the scaled weights: a clip scaled to 0 is never drawn
+    src = ClipDirectives(lib, {name: 0.0 for name in lib.names if "Run" not in name})
+    labels = {src.segment(np.random.default_rng(s), EpisodeConfig(mplus_prob=0.0), 30).label for s in range(20)}
+    assert labels and all("Run" in label for label in labels)
+    # as configuration: a YAML mapping, type-checked with the file and line
+    good = tmp_path / "good.yaml"
+    good.write_text("env:\n  clip_weight_scale: {RunForward: 3}\n")
+    assert config_io.load(TrainConfig, good).env.clip_weight_scale == {"RunForward": 3.0}
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("env:\n  n_envs: 4\n  clip_weight_scale: {RunForward: fast}\n")
+    with pytest.raises(config_io.ConfigError, match=r"bad.yaml.*env.clip_weight_scale.*expected a number"):
+        config_io.load(TrainConfig, bad)

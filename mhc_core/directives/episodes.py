@@ -11,7 +11,7 @@ from mhc_core.directives.directive import (Directive, concatenate, from_features
                                            transform_values)
 from mhc_core.directives.masks import TRAINING_PRESETS, drop_joints, preset
 from mhc_core.directives.layout import LAYOUT
-from mhc_core.motion.library import MotionLibrary
+from mhc_core.motion.library import MotionLibrary, UnknownClipError
 
 
 @dataclass(frozen=True)
@@ -28,15 +28,16 @@ class EpisodeConfig:
 class ClipDirectives:
     """Every clip's full directive, computed once: segments are slices of these, transformed."""
 
-    def __init__(self, lib: MotionLibrary):
+    def __init__(self, lib: MotionLibrary, weight_scale: dict[str, float] | None = None):
         self.lib = lib
         self.full = [from_features(f, label=n) for f, n in zip(lib.features, lib.names)]
+        self.weights = scaled_weights(lib, weight_scale)
 
     def segment(self, rng: np.random.Generator, cfg: EpisodeConfig, n_frames: int) -> Directive:
         lib = self.lib
-        a = int(rng.choice(len(lib.clips), p=lib.weights))
+        a = int(rng.choice(len(lib.clips), p=self.weights))
         if rng.random() < cfg.mplus_prob:
-            b = int(rng.choice(len(lib.clips), p=lib.weights))
+            b = int(rng.choice(len(lib.clips), p=self.weights))
             motion = lib.combine(lib.names[a], lib.names[b])
             n = min(n_frames, motion.n_frames)
             start = int(rng.integers(0, motion.n_frames - n + 1))
@@ -45,6 +46,21 @@ class ClipDirectives:
         n = min(n_frames, full.length)
         start = int(rng.integers(0, full.length - n + 1))
         return full.slice(start, start + n)
+
+
+def scaled_weights(lib: MotionLibrary, scale: dict[str, float] | None) -> np.ndarray:
+    """The library's clip sampling weights (ASE's), the named clips' multiplied by `scale`, renormalised."""
+    w = np.array(lib.weights, np.float64)
+    for name, factor in (scale or {}).items():
+        if not np.isfinite(factor) or factor < 0:
+            raise ValueError(f"clip weight scale for '{name}' must be a finite number >= 0, got {factor}")
+        try:
+            w[lib.index(name)] *= factor
+        except UnknownClipError as exc:
+            raise UnknownClipError(f"env.clip_weight_scale: {exc.args[0]}") from None
+    if w.sum() <= 0:
+        raise ValueError("clip weight scales leave no clip to sample")
+    return w / w.sum()
 
 
 def place(d: Directive, yaw: float, start_xy) -> Directive:

@@ -52,6 +52,8 @@ class EnvConfig:
     auto_reset: bool = True
     compute_rewards: bool = True  # the executor needs none
     clips: tuple[str, ...] | None = None  # subset of the library; None = all 87
+    # Multiplies ASE's sampling weight of the named clips (a curriculum's emphasis), e.g. {RunForward: 3}
+    clip_weight_scale: dict[str, float] | None = None
     nthread: int = 2
     seed: int = 0
 
@@ -83,7 +85,7 @@ class MHCEnv:
         self.n = cfg.n_envs
         self.model = build_model(cfg.physics)
         self.lib = library or load_library(cfg.clips)
-        self.clip_directives = ClipDirectives(self.lib)
+        self.clip_directives = ClipDirectives(self.lib, cfg.clip_weight_scale)
         self.rng = np.random.default_rng(cfg.seed)
         self.bank = DirectiveBank(self.clip_directives, cfg.episode, self.rng, cfg.bank_size)
         self.physics = BatchedPhysics(self.model, self.n, cfg.physics, cfg.nthread)
