@@ -181,3 +181,30 @@ def test_root_xy_alone_drifts_beyond_max_root_error(lib):
     env.set_directive(0, _moved(d, 1.5).with_mask(mask))
     assert env.step(np.zeros((1, 31))).terminated[0]
     env.close()
+
+
+@pytest.mark.parametrize("speed, max_path_error, ends", [(1.0, 1.0, True), (0.0, 1.0, False), (1.0, None, False)])
+def test_a_velocity_only_directive_drifts_when_its_path_is_left_behind(lib, speed, max_path_error, ends):
+    """A joystick-like directive (root velocities, no positions) moves its path on at `speed`; the
+    episode ends on the step the pelvis is first more than max_path_error from it."""
+    env = MHCEnv(dataclasses.replace(SMALL, n_envs=1, auto_reset=False, terminate_on_fall=False,
+                                     max_path_error=max_path_error), library=lib)
+    d = hold_directive(lib, *BALANCED, 60)
+    env.place([0], d.qpos[:1], d.qvel[:1])
+    values = d.values.copy()
+    values[:, LAYOUT.slices["root_linvel"]] = [speed, 0.0, 0.0]
+    # root channels without positions, plus the joint angles that hold the balanced pose: it stays put
+    mask = preset("root") | LAYOUT.field_mask("dof")
+    env.set_directive(0, dataclasses.replace(d, values=values).with_mask(mask))
+    start = env.state.body_pos[0, 0, :2].copy()
+    for k in range(1, 60):
+        terminated = env.step(np.zeros((1, 31))).terminated[0]
+        assert env.path_xy[0] == pytest.approx(start + [speed * k / 30, 0.0])  # the integrated velocity
+        far = np.linalg.norm(env.state.body_pos[0, 0, :2] - env.path_xy[0]) > 1.0
+        assert terminated == (far and max_path_error is not None)
+        if terminated:
+            break
+    assert terminated == ends
+    if ends:
+        assert 30 <= k <= 36  # 1 m behind after ~1 s at 1 m/s
+    env.close()

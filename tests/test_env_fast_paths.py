@@ -17,7 +17,8 @@ from mhc_core.sim.rewards import CASCADE, tracking_errors, tracking_reward
 
 ATOL = 1e-5
 N = 24
-CFG = EnvConfig(n_envs=N, bank_size=16, nthread=1, seed=7, fallen_init_prob=0.2,
+# The path check of velocity-only directives is newer than these references (test_env.py tests it).
+CFG = EnvConfig(n_envs=N, bank_size=16, nthread=1, seed=7, fallen_init_prob=0.2, max_path_error=None,
                 episode=EpisodeConfig(mask_presets=tuple(sorted(PRESETS)), joint_mask_prob=0.5))
 
 

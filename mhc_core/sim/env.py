@@ -49,6 +49,11 @@ class EnvConfig:
     terminate_on_drift: bool = True
     max_body_error: float = 0.5  # m, mean over given global body positions
     max_root_error: float = 1.0  # m, root xy, when only it is given
+    # A velocity-only directive (a joystick) gives no position, yet its velocities integrate to a
+    # path: a humanoid further than this from it has not followed them (standing scored 0.55 of a
+    # perfect 1.0 under a walk's root directive, and curriculum steps 3-4 stood). None: never
+    # checked (the default, so that the earlier configs in configs/ still mean what they ran).
+    max_path_error: float | None = None  # m
     auto_reset: bool = True
     compute_rewards: bool = True  # the executor needs none
     clips: tuple[str, ...] | None = None  # subset of the library; None = all 87
@@ -100,6 +105,7 @@ class MHCEnv:
         self.fallen_steps = np.zeros(self.n, np.int64)
         self.grace = np.zeros(self.n, np.int64)
         self.prev_actions = np.zeros((self.n, self.model.nu), np.float32)
+        self.path_xy = np.zeros((self.n, 2))  # where the directive's given root velocities lead (world xy)
         self.labels = [""] * self.n
         self.episode_return = np.zeros(self.n)
         self.blowups = 0
@@ -112,7 +118,7 @@ class MHCEnv:
         self.physics.close()
 
     # -- resumable state -------------------------------------------------------------------
-    _ARRAYS = ("values", "mask", "length", "t", "fallen_steps", "grace", "prev_actions", "episode_return")
+    _ARRAYS = ("values", "mask", "length", "t", "fallen_steps", "grace", "prev_actions", "episode_return", "path_xy")
 
     def get_state(self) -> dict:
         """Everything needed to continue bit-for-bit (the bank is stored as its seeds)."""
@@ -123,13 +129,16 @@ class MHCEnv:
 
     def set_state(self, st: dict) -> None:
         for k in self._ARRAYS:
-            getattr(self, k)[...] = st[k]
+            if k in st:
+                getattr(self, k)[...] = st[k]
         self.physics.state[...] = st["physics"]
         self.physics._sensors[...] = st["sensors"]
         self.labels, self.blowups = list(st["labels"]), int(st["blowups"])
         self.rng.bit_generator.state = st["rng"]
         self.bank.restore(st["bank_seeds"])
         self.state = self.physics.read()
+        if "path_xy" not in st:  # a state saved before the path check: each path starts where its humanoid is
+            self.path_xy[...] = self.state.body_pos[:, 0, :2]
 
     # -- directives ------------------------------------------------------------------------
     def set_directive(self, i: int, d: Directive) -> None:
@@ -167,12 +176,14 @@ class MHCEnv:
         self.fallen_steps[ids] = 0
         self.prev_actions[ids] = 0
         self.episode_return[ids] = 0
+        self.path_xy[ids] = qpos[:, :2]
 
     def place(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray) -> None:
         """Put humanoids in given states (the executor's reset)."""
         self.physics.set_state(np.asarray(ids), qpos, qvel)
         self.fallen_steps[ids] = 0
         self.prev_actions[ids] = 0
+        self.path_xy[ids] = np.asarray(qpos)[:, :2]
         self.state = self.physics.read()
 
     # -- observation -----------------------------------------------------------------------
@@ -208,8 +219,12 @@ class MHCEnv:
         body_err = (d * given).sum(1) / np.maximum(n_given, 1)
         root_err = np.sqrt(((s.body_pos[:, 0, :2] - ref[:, sl["root_xy"]]) ** 2).sum(-1))
         root_given = self.mask[:, sl["root_xy"]].all(1)
-        return np.where(n_given > 0, body_err > self.cfg.max_body_error,
-                        root_given & (root_err > self.cfg.max_root_error))
+        drift = np.where(n_given > 0, body_err > self.cfg.max_body_error, root_given & (root_err > self.cfg.max_root_error))
+        if self.cfg.max_path_error is not None:
+            velocity_only = (n_given == 0) & ~root_given & self.mask[:, sl["root_linvel"]][:, :2].all(1)
+            path_err = np.sqrt(((s.body_pos[:, 0, :2] - self.path_xy) ** 2).sum(-1))
+            drift |= velocity_only & (path_err > self.cfg.max_path_error)
+        return drift
 
     # -- step ------------------------------------------------------------------------------
     def step(self, actions: np.ndarray) -> StepOutput:
@@ -222,6 +237,8 @@ class MHCEnv:
             bad = np.flatnonzero(blown)
             self.physics.set_state(bad, np.tile(self.model.qpos0, (len(bad), 1)), np.zeros((len(bad), self.model.nv)))
         self.t += 1
+        # masked velocities are zero (a Directive's are), so the path of a directive without them stays put
+        self.path_xy += ref_next[:, LAYOUT.slices["root_linvel"]][:, :2] * self.cfg.physics.control_dt
         s = self.physics.read()
         self.state = s
         if self.cfg.compute_rewards:
