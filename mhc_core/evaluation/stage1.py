@@ -1,6 +1,8 @@
 """Issue 4's Stage-1 ('planning-ready') capabilities, measured with the executor:
 
 - joystick walk/run at the commanded velocity (error averaged over 5 s),
+- a locomotion clip's own root directive (velocities, heading, height; no positions) followed:
+  the distance covered against the clip's (a diagnostic, no target),
 - turn to a commanded heading (time to within 0.3 rad),
 - stay up over 20 s with a new random command every 2 s,
 - crouch-walk with the root height lowered to 0.55 m,
@@ -16,6 +18,7 @@ from mhc_core.directives.builders import clip, joystick
 from mhc_core.evaluation.metrics import episode_metrics
 from mhc_core.executor import MHCExecutor
 
+ROOT_FOLLOW_CLIPS = ("WalkForward01", "WalkLeft01", "WalkBackward01", "RunForward")
 CLIPS = ("Atk_SlashRight", "Atk_SlashDown", "Atk_SlashLeft", "Taunt_Roar", "Taunt_PoundChest", "Fall_Backward", "Fall_Left")
 
 
@@ -33,6 +36,25 @@ def _velocity_error(ex: MHCExecutor, speeds, seconds=5.0, settle=1.0) -> dict:
         rows.append({"command_m_s": float(v), "mean_velocity_error_m_s": float(np.linalg.norm(vel - [v, 0], axis=1).mean()),
                      "advance_m": float(tr.root[-1, 0] - start[i][0]), "fell": bool(any(o for o in [out[i].state.fallen]))})
     return {"cases": rows, "mean_velocity_error_m_s": float(np.mean([r["mean_velocity_error_m_s"] for r in rows]))}
+
+
+def _root_follow(ex: MHCExecutor, names=ROOT_FOLLOW_CLIPS) -> dict:
+    """Each clip masked to the joystick's channels, from its first pose: how far the pelvis goes."""
+    from mhc_core.directives.layout import LAYOUT
+    from mhc_core.directives.masks import preset
+
+    full = [clip(name) for name in names]
+    ex.reset_batch(poses=[f"{name}@0" for name in names])
+    seconds = min(d.duration for d in full) - 0.1
+    ex.execute_batch([d.with_mask(preset("root"), label=f"{d.label} root") for d in full], seconds)
+    rows = []
+    for name, d, tr in zip(names, full, ex.trajectories):
+        n = len(tr.root) - 1
+        xy = d.values[:n + 1, LAYOUT.slices["root_xy"]]
+        clip_m, sim_m = float(np.linalg.norm(xy[-1] - xy[0])), float(np.linalg.norm(tr.root[-1, :2] - tr.root[0, :2]))
+        rows.append({"clip": name, "seconds": round(n * tr.dt, 2), "clip_distance_m": clip_m, "distance_m": sim_m,
+                     "ratio": sim_m / max(clip_m, 1e-6)})
+    return {"cases": rows, "mean_ratio": float(np.mean([r["ratio"] for r in rows]))}
 
 
 def _turn(ex: MHCExecutor, targets) -> dict:
@@ -108,6 +130,7 @@ def stage1_checks(checkpoint=None, seed: int = 0, n: int = 8) -> dict:
     batch = MHCExecutor(checkpoint, n=n, seed=seed)
     result = {
         "walk_run": _velocity_error(MHCExecutor(checkpoint, n=4, seed=seed), [0.5, 0.8, 1.2, 1.5]),
+        "root_follow": _root_follow(MHCExecutor(checkpoint, n=len(ROOT_FOLLOW_CLIPS), seed=seed)),
         "turn": _turn(MHCExecutor(checkpoint, n=4, seed=seed), [np.pi / 2, -np.pi / 2, np.pi, 3 * np.pi / 4]),
         "stay_up_20s": _stay_up(batch, seed),
         "crouch_walk": _crouch(MHCExecutor(checkpoint, n=2, seed=seed)),
