@@ -125,14 +125,16 @@ def _getup(ex: MHCExecutor, seed: int) -> dict:
     return {"episodes": ex.n, "got_up_rate": float(np.mean(up))}
 
 
-def stage1_checks(checkpoint=None, seed: int = 0, n: int = 8) -> dict:
+def stage1_checks(checkpoint=None, seed: int = 0, n: int = 8, stay_up_episodes: int = 20) -> dict:
+    """`n` get-up trials; `stay_up_episodes` 20 s episodes (the issue's target is over 20: with 8 the
+    rate moved 0.75-1.0 between seeds)."""
     one = MHCExecutor(checkpoint, n=1, seed=seed)
     batch = MHCExecutor(checkpoint, n=n, seed=seed)
     result = {
         "walk_run": _velocity_error(MHCExecutor(checkpoint, n=4, seed=seed), [0.5, 0.8, 1.2, 1.5]),
         "root_follow": _root_follow(MHCExecutor(checkpoint, n=len(ROOT_FOLLOW_CLIPS), seed=seed)),
         "turn": _turn(MHCExecutor(checkpoint, n=4, seed=seed), [np.pi / 2, -np.pi / 2, np.pi, 3 * np.pi / 4]),
-        "stay_up_20s": _stay_up(batch, seed),
+        "stay_up_20s": _stay_up(MHCExecutor(checkpoint, n=stay_up_episodes, seed=seed), seed),
         "crouch_walk": _crouch(MHCExecutor(checkpoint, n=2, seed=seed)),
         "clips": _clips(one),
         "getup": _getup(batch, seed),
