@@ -208,3 +208,20 @@ def test_a_velocity_only_directive_drifts_when_its_path_is_left_behind(lib, spee
     if ends:
         assert 30 <= k <= 36  # 1 m behind after ~1 s at 1 m/s
     env.close()
+
+
+def test_a_fallen_starts_path_waits_during_its_grace(lib):
+    env = MHCEnv(dataclasses.replace(SMALL, n_envs=1, auto_reset=False, terminate_on_fall=False, max_path_error=1.0),
+                 library=lib)
+    d = hold_directive(lib, *BALANCED, 60)
+    env.place([0], d.qpos[:1], d.qvel[:1])
+    values = d.values.copy()
+    values[:, LAYOUT.slices["root_linvel"]] = [1.0, 0.0, 0.0]
+    env.set_directive(0, dataclasses.replace(d, values=values).with_mask(preset("root") | LAYOUT.field_mask("dof")))
+    env.grace[0] = 40  # as a fallen start's
+    for _ in range(40):
+        assert not env.step(np.zeros((1, 31))).terminated[0]
+        assert np.allclose(env.path_xy[0], env.state.body_pos[0, 0, :2])
+    env.step(np.zeros((1, 31)))  # grace over: the path moves on from there
+    assert env.path_xy[0][0] == pytest.approx(env.state.body_pos[0, 0, 0] + 0.0, abs=0.1)
+    env.close()

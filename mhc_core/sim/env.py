@@ -241,6 +241,9 @@ class MHCEnv:
         self.path_xy += ref_next[:, LAYOUT.slices["root_linvel"]][:, :2] * self.cfg.physics.control_dt
         s = self.physics.read()
         self.state = s
+        # A fallen start's path waits for it: it starts from where the humanoid is once up
+        in_grace = self.grace > 0
+        self.path_xy[in_grace] = s.body_pos[in_grace, 0, :2]
         if self.cfg.compute_rewards:
             track, terms = tracking_reward(s, ref_next, self.mask)
             energy = energy_cost(actions, self.prev_actions, s.actuator_force, self.cfg.rewards)
