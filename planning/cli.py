@@ -7,7 +7,8 @@ a stand-in executor.
 
 DIR gets: task.plan.yaml (a copy of the task), data.npz (unless --data names another file),
 policy.npz, plan.fsm.yaml, episodes/ (the FSM runner's episode folders and summary.json),
-summary.json, paths.png (top-down paths with the goals) and value.png (value heat map).
+summary.json, paths.png (top-down paths with the goals), outcomes.png (paths and end times by
+outcome) and value.png (value heat map).
 """
 from __future__ import annotations
 
@@ -31,9 +32,9 @@ from fsm.runner import EpisodeRecord, RunConfig, run_batch
 from planning.collect import (Collected, collect, load_collection, relabel, save_collection,
                               settings_differences, with_fingerprint)
 from planning.dacmdp import build_mdp
-from planning.fsm_bridge import PlannedAction, plan_machine, registry_with_policy
+from planning.fsm_bridge import POLICY_BUILDER, PlannedAction, plan_catalog, plan_machine
 from planning.npz_io import PlannerFileError
-from planning.plots import DEFAULT_HEIGHT, plot_value_map
+from planning.plots import DEFAULT_HEIGHT, plot_outcomes, plot_value_map
 from planning.policy import lift_policy
 from planning.solve import solve
 from planning.task import PlanTask, fingerprint, load_task_file
@@ -88,13 +89,12 @@ def run_plan(task: PlanTask, out_dir: str | Path, make_executor: ExecutorFactory
     machine = plan_machine(task, "policy.npz", control_dt)
     fsm_path = out_dir / "plan.fsm.yaml"
     fsm_path.write_text(fsm_io.dump(machine))
-    plan_registry = registry_with_policy(registry, policy, task)
-    catalog = Catalog(registry=plan_registry, clips=clips)
+    catalog = plan_catalog(registry, policy, task, clips)
     loaded = fsm_io.load_file(fsm_path, catalog)  # the file as written is what runs
     if loaded != machine:
         raise RuntimeError(f"{fsm_path} does not load back into the machine it was written "
                            f"from")
-    builder: PlannedAction = plan_registry["policy"]
+    builder: PlannedAction = catalog.registry[POLICY_BUILDER]
     per_episode: list[dict[str, int]] = []
     bar = tqdm(total=task.evaluation.episodes, unit="episode", disable=not progress,
                desc=f"evaluating {task.name}")
@@ -119,6 +119,7 @@ def run_plan(task: PlanTask, out_dir: str | Path, make_executor: ExecutorFactory
     timings["evaluate"] = time.perf_counter() - clock
 
     plot_paths(result.records, out_dir / "paths.png")
+    plot_outcomes(task, result.records, out_dir / "outcomes.png")
     height = (float(np.median(data.raw["root_pos"][:, 2])) if "root_pos" in data.raw
               else DEFAULT_HEIGHT)
     value_png = None
@@ -133,6 +134,11 @@ def run_plan(task: PlanTask, out_dir: str | Path, make_executor: ExecutorFactory
     for episode, record, decisions in zip(summary["episodes"], result.records, per_episode):
         episode["decisions"] = decisions
         episode["goal_distance"] = _goal_distances(task, record)
+    summary["ended_farther"] = {  # per goal: the fraction of episodes ending farther away
+        name: float(np.mean([e["goal_distance"][name]["final"]
+                             > e["goal_distance"][name]["start"]
+                             for e in summary["episodes"]])) if summary["episodes"] else 0.0
+        for name in task.goals}
     summary["planner"] = {
         "gamma": task.gamma, "dacmdp": task.dacmdp.to_dict(),
         "features": task.feature_names, "actions": task.action_names,
@@ -149,6 +155,7 @@ def run_plan(task: PlanTask, out_dir: str | Path, make_executor: ExecutorFactory
                        "collect_seconds": collected.meta.get("collect_seconds")}
     summary["seconds"] = {k: round(v, 3) for k, v in timings.items()}
     summary["files"] = {"policy": "policy.npz", "fsm": "plan.fsm.yaml", "paths": "paths.png",
+                        "outcomes": "outcomes.png",
                         "value": value_png.name if value_png else None,
                         "episodes": "episodes"}
     (out_dir / "summary.json").write_text(json.dumps(summary, indent=2))

@@ -221,7 +221,8 @@ def goal_offsets(task: PlanTask, n: int, copies: int | None = None,
 
 def relabel(task: PlanTask, data: TransitionDataset,
             goals: np.ndarray | Sequence[Sequence[float]] | None = None) -> TransitionDataset:
-    """The task's features, rewards (of the next state) and terminations for many goals.
+    """The task's features, rewards and terminations (of the next state and the action taken)
+    for many goals.
 
     One copy of the data per relabelling (dataset.relabel_goals, indexed by copy). By default
     goal_offsets draws the goals: task.relabel_copies copies, each goal from its region in its
@@ -247,9 +248,13 @@ def relabel(task: PlanTask, data: TransitionDataset,
         action_names=data.action_names, feature_names=data.feature_names,
         raw={f + s: data.raw[f + s] for f in ENV_FIELDS for s in ("", "2")})
     known = {}  # id of a view's root_pos array -> its envs, built once for all goals
+    actions = [task.action_env(int(a)) for a in range(len(task.actions))]
     for after in (False, True):
         view = slim.raw_states(after=after)
-        known[id(view["root_pos"])] = humanoid_envs(view)
+        envs = known[id(view["root_pos"])] = humanoid_envs(view)
+        if after:  # rewards and terminations read the action taken (`action == swing`)
+            for env, a in zip(envs, data.a):
+                env.update(actions[int(a)])
     goal_free = [not (names_read(e) & set(task.goals)) for e in task.compiled.features]
     cache: dict[tuple[int, int], np.ndarray] = {}
     origin = data.raw["root_pos"][:, :2].astype(np.float64)

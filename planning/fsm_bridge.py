@@ -16,10 +16,22 @@ as in the collected data. The `policy` builder (PlannedAction) turns the snapsho
 task's features, asks the lifted DAC-MDP policy for an action and returns that action's
 directive from the base registry, its arguments evaluated on the snapshot.
 
-`registry_with_policy(base, lifted_policy, task)` is the registry to run the machine with.
-FSM directive arguments are expressions, so the policy file cannot be one of them; the
-machine's description names it, and `registry_from_plan(base, plan_dir)` loads a plan
-folder written by `mhc plan` (policy.npz + task.plan.yaml).
+A task whose outcomes read the action taken (`swung: {when: "action == swing"}`) gets the
+choice into the machine, where guards can see it: a variable `action` that entering `decide`
+sets to the policy's choice with the function `policy_action(<goals>)` (the lifted policy at
+the task's features of the current state), and the `policy` directive builds that action
+instead of choosing itself. Guards read action names as their indices (`action == 5`).
+
+    decide:
+      on_entry: [set: {at_heading: heading, ..., action: "policy_action(goal)"}]
+      directive: {policy: {action: action, heading: at_heading, ..., goal: goal}}
+
+`registry_with_policy(base, lifted_policy, task)` is the registry to run the machine with,
+`plan_catalog(base, lifted_policy, task, clips)` the catalog (that registry and, for machines
+using it, `policy_action`). FSM directive arguments are expressions, so the policy file cannot
+be one of them; the machine's description names it, and `registry_from_plan(base, plan_dir)`
+and `catalog_from_plan(base, plan_dir)` load a plan folder written by `mhc plan` (policy.npz +
+task.plan.yaml).
 """
 from __future__ import annotations
 
@@ -31,13 +43,16 @@ from typing import Any, Callable, Mapping
 import numpy as np
 
 from fsm.compiler import Catalog
-from fsm.expr import HUMANOID_NAMES, Type, as_runtime_value
+from fsm.expr import HUMANOID_NAMES, STANDARD_FUNCTIONS, FunctionSig, Type, as_runtime_value
 from fsm.model import Directive, Machine, SetVariables, Start, State, Transition, value_source
 from planning.policy import LiftedPolicy
-from planning.task import DECIDE_STATE, PlanTask, load_task_file
+from planning.task import (ACTION_NAME, DECIDE_STATE, PlanTask, load_task_file,
+                           with_action_indices)
 
 POLICY_BUILDER = "policy"
+POLICY_FUNCTION = "policy_action"  # the policy's choice as a number, for `set: {action: ...}`
 SNAPSHOT_PREFIX = "at_"
+NO_ACTION = -1.0  # the `action` variable before the first decision
 _ZERO = {Type.NUMBER: 0.0, Type.BOOL: False, Type.VEC2: [0.0, 0.0], Type.VEC3: [0.0, 0.0, 0.0]}
 
 
@@ -61,18 +76,40 @@ class PlannedAction:
         self.last: tuple[np.ndarray, str] | None = None  # (features, action) of the last one
 
     def __call__(self, **values: Any) -> Any:
+        chosen = values.pop(ACTION_NAME, None)  # the machine's `action`, when it records it
         env = {name: as_runtime_value(v) for name, v in values.items()}
         features = self.task.features_of(env)
-        action = int(self.policy.act(features))
+        action = int(self.policy.act(features)) if chosen is None else int(chosen)
         name = self.task.action_names[action]
         self.counts[name] += 1
         self.last = (features, name)
         return self.task.directive(action, env, self.registry)
 
+    def function(self) -> FunctionSig:
+        """`policy_action(<goals>)`: the policy's action index at the current state."""
+        task = self.task
+        reads = tuple(n for n in HUMANOID_NAMES if n in task.compiled.feature_state_names)
+
+        def policy_action(env: Mapping[str, Any], *goals: Any) -> float:
+            values = {n: env[n] for n in reads}
+            values.update(zip(task.goal_names, goals))
+            return float(self.policy.act(task.features_of(values)))
+        return FunctionSig(policy_action, tuple(frozenset({Type.VEC2}) for _ in task.goals),
+                           Type.NUMBER, requires=reads,
+                           doc=f"the index of the action the plan for {task.name} takes here")
+
 
 def builder_arguments(task: PlanTask) -> list[str]:
-    """The `policy` builder's arguments: humanoid names read (HUMANOID_NAMES order), goals."""
-    return [n for n in HUMANOID_NAMES if n in task.compiled.state_names] + task.goal_names
+    """The `policy` builder's arguments: `action` when the machine records the choice (see
+    records_action), humanoid names read (HUMANOID_NAMES order), goals."""
+    return (([ACTION_NAME] if records_action(task) else [])
+            + [n for n in HUMANOID_NAMES if n in task.compiled.state_names] + task.goal_names)
+
+
+def records_action(task: PlanTask) -> bool:
+    """Whether the plan's machine keeps the policy's choice in a variable `action`: when an
+    outcome reads it."""
+    return task.outcomes_read_action
 
 
 def planned_action(policy_file: str | Path, task: PlanTask,
@@ -90,12 +127,31 @@ def registry_with_policy(base_registry: Mapping[str, Callable[..., Any]],
             POLICY_BUILDER: PlannedAction(lifted_policy, task, base_registry)}
 
 
+def plan_catalog(base_registry: Mapping[str, Callable[..., Any]], lifted_policy: LiftedPolicy,
+                 task: PlanTask, clips: frozenset[str] | None = None) -> Catalog:
+    """The catalog to load and run the plan's machine with: registry_with_policy's registry
+    and the standard functions plus `policy_action` (bound to the same policy)."""
+    registry = registry_with_policy(base_registry, lifted_policy, task)
+    functions = {**STANDARD_FUNCTIONS, POLICY_FUNCTION: registry[POLICY_BUILDER].function()}
+    return Catalog(registry=registry, clips=clips, functions=functions)
+
+
 def registry_from_plan(base_registry: Mapping[str, Callable[..., Any]], plan_dir: str | Path,
                        catalog: Catalog = Catalog()) -> dict[str, Any]:
     """The registry for `plan_dir/plan.fsm.yaml`, from the folder's policy.npz and task copy."""
     plan_dir = Path(plan_dir)
     task = load_task_file(plan_dir / "task.plan.yaml", catalog)
     return registry_with_policy(base_registry, LiftedPolicy.load(plan_dir / "policy.npz"), task)
+
+
+def catalog_from_plan(base_registry: Mapping[str, Callable[..., Any]], plan_dir: str | Path,
+                      catalog: Catalog = Catalog()) -> Catalog:
+    """plan_catalog for a plan folder (policy.npz, task.plan.yaml); `catalog` checks the
+    task's directives and gives the clips."""
+    plan_dir = Path(plan_dir)
+    task = load_task_file(plan_dir / "task.plan.yaml", catalog)
+    return plan_catalog(base_registry, LiftedPolicy.load(plan_dir / "policy.npz"), task,
+                        catalog.clips)
 
 
 def _snapshot_prefix(task: PlanTask) -> str:
@@ -124,18 +180,26 @@ def plan_machine(task: PlanTask, policy_file: str = "policy.npz",
     """The task's plan as an fsm.model.Machine (validated and run like any FSM file)."""
     prefix = _snapshot_prefix(task)
     snapshot = [n for n in builder_arguments(task) if n in HUMANOID_NAMES]
-    args: dict[str, Any] = {n: prefix + n for n in snapshot}
+    recorded = records_action(task)
+    args: dict[str, Any] = {ACTION_NAME: ACTION_NAME} if recorded else {}
+    args.update({n: prefix + n for n in snapshot})
     args.update({g: g for g in task.goal_names})
+    assignments: dict[str, Any] = {prefix + n: n for n in snapshot}
+    if recorded:  # the policy's choice, where guards can read it
+        assignments[ACTION_NAME] = f"{POLICY_FUNCTION}({', '.join(task.goal_names)})"
     period = float(task.decision_period)
-    transitions = [Transition(o.name, o.when) for o in task.evaluation.outcomes]
+    transitions = [Transition(o.name, with_action_indices(o.when, task) if o.reads_action
+                              else o.when) for o in task.evaluation.outcomes]
     transitions.append(Transition(DECIDE_STATE, f"time_in_state >= {period!r}"))
+    actions = (", ".join(f"{name} ({i})" for i, name in enumerate(task.action_names))
+               if recorded else ", ".join(task.action_names))
     decide = State(
         name=DECIDE_STATE,
         description=(f"every {period:g} s the DAC-MDP policy ({policy_file}) picks one of "
-                     f"{', '.join(task.action_names)} from the features "
-                     f"{', '.join(task.feature_names)}"),
+                     f"{actions} from the features {', '.join(task.feature_names)}"
+                     + (f"; '{ACTION_NAME}' holds its index" if recorded else "")),
         directive=Directive(POLICY_BUILDER, args),
-        on_entry=[SetVariables({prefix + n: n for n in snapshot})] if snapshot else [],
+        on_entry=[SetVariables(assignments)] if assignments else [],
         transitions=transitions)
     states = {DECIDE_STATE: decide}
     for outcome in task.evaluation.outcomes:
@@ -146,12 +210,16 @@ def plan_machine(task: PlanTask, policy_file: str = "policy.npz",
     return Machine(
         name=task.name,
         description=(f"Plan compiled by `mhc plan` from {Path(task.file).name}: run with "
-                     f"planning.fsm_bridge.registry_with_policy (policy file {policy_file})."
+                     + (f"planning.fsm_bridge.plan_catalog (the policy builder and "
+                        f"{POLICY_FUNCTION}; policy file {policy_file})." if recorded else
+                        f"planning.fsm_bridge.registry_with_policy (policy file "
+                        f"{policy_file}).")
                      + (f" {task.description}" if task.description else "")),
         initial=DECIDE_STATE,
         states=states,
         parameters={g.name: [float(v) for v in g.eval] for g in task.goals.values()},
-        variables={prefix + n: _ZERO[HUMANOID_NAMES[n]] for n in snapshot},
+        variables={**{prefix + n: _ZERO[HUMANOID_NAMES[n]] for n in snapshot},
+                   **({ACTION_NAME: NO_ACTION} if recorded else {})},
         start=Start(position=[float(v) if not isinstance(v, str) else v for v in position]
                     if isinstance(position, (list, tuple)) else value_source(position),
                     heading=(float(start.heading) if isinstance(start.heading, (int, float))

@@ -1,14 +1,19 @@
-"""The value function over goal positions in the humanoid's heading frame (matplotlib PNG).
+"""The plan's figures (matplotlib PNGs, drawn on Agg canvases like fsm.plot).
 
+`plot_value_map`: the value function over goal positions in the humanoid's heading frame.
 The humanoid stands at the origin facing +x (heading 0, speed 0, pelvis at `height`); one
 goal (task.evaluation.heatmap.goal) moves over a grid, any other goal keeps its `eval` value
 read in that same frame. Each cell shows V = max_a Q(phi, a) of the lifted policy and its
-greedy action. Figures are drawn on Agg canvases, like fsm.plot.
+greedy action.
+
+`plot_outcomes`: the evaluation episodes by outcome: top-down paths coloured by the final
+state they ended in (where a swing ended it, where the goal was reached), and when each
+ended, against the decision periods.
 """
 from __future__ import annotations
 
 from pathlib import Path
-from typing import NamedTuple
+from typing import NamedTuple, Sequence
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -16,6 +21,7 @@ from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.figure import Figure
 
 from fsm.expr import humanoid_env
+from fsm.runner import EpisodeRecord
 from mhc_core.executor_api import HumanoidState
 from planning.policy import LiftedPolicy
 from planning.task import Heatmap, PlanTask
@@ -86,5 +92,66 @@ def plot_value_map(task: PlanTask, policy: LiftedPolicy, path: str | Path,
         axes.set_xlabel(f"{vm.heatmap.goal} forward [m]")
         axes.set_ylabel(f"{vm.heatmap.goal} left [m]")
     figure.suptitle(f"{task.name}: humanoid at the origin facing +x, standing", fontsize=10)
+    figure.savefig(path, dpi=90)
+    return Path(path)
+
+
+TIMEOUT = "timeout"
+
+
+def plot_outcomes(task: PlanTask, records: Sequence[EpisodeRecord], path: str | Path) -> Path:
+    """Left: every episode's path, coloured by its outcome, a marker where it ended. Right:
+    each episode's end time by outcome, with the decision periods as grid lines."""
+    names = [o.name for o in task.evaluation.outcomes] + [TIMEOUT]
+    success = {o.name for o in task.evaluation.outcomes if o.success}
+    colour = {name: f"C{i}" for i, name in enumerate(names)}
+    colour[TIMEOUT] = "grey"
+    marker = {name: ("X" if o.reads_action else "o")
+              for name, o in zip(names, task.evaluation.outcomes)}
+    marker[TIMEOUT] = "s"
+    counts = {name: 0 for name in names}
+    figure = Figure(figsize=(12, 5.5), layout="constrained")
+    FigureCanvasAgg(figure)
+    paths, times = figure.add_subplot(1, 2, 1), figure.add_subplot(1, 2, 2)
+    for record in records:
+        outcome = record.final_state or TIMEOUT
+        counts[outcome] = counts.get(outcome, 0) + 1
+        xy = np.asarray(record.trajectory.position, float).reshape(-1, 3)[:, :2]
+        c = colour.get(outcome, "black")
+        paths.plot(xy[:, 0], xy[:, 1], color=c, alpha=0.7, linewidth=1.2)
+        paths.plot(*xy[0], "o", color="black", markersize=3)
+        paths.plot(*xy[-1], marker.get(outcome, "o"), color=c, markeredgecolor="black",
+                   markersize=9)
+        times.plot(record.end_time, names.index(outcome) if outcome in names else -1,
+                   marker.get(outcome, "o"), color=c, markeredgecolor="black", markersize=8,
+                   alpha=0.6)
+    for goal in task.goals.values():
+        value = records[0].parameters.get(goal.name, goal.eval) if records else goal.eval
+        paths.plot(value[0], value[1], "*", color="gold", markeredgecolor="black",
+                   markersize=16, zorder=5)
+        paths.annotate(goal.name, (value[0], value[1]), fontsize=8, xytext=(7, -10),
+                       textcoords="offset points")
+    for name in names:
+        label = f"{name}: {counts[name]}" + (" (success)" if name in success else "")
+        paths.plot([], [], marker[name], color=colour[name], markeredgecolor="black",
+                   label=label)
+    paths.legend(loc="best", fontsize=8, framealpha=0.8)
+    paths.set_title(f"{len(records)} episodes by outcome (marker: where each ended)",
+                    fontsize=9)
+    paths.set_xlabel("x [m]")
+    paths.set_ylabel("y [m]")
+    paths.set_aspect("equal", adjustable="datalim")
+    paths.grid(True, alpha=0.3)
+    period = task.decision_period
+    end = max([r.end_time for r in records], default=task.evaluation.timeout) + period
+    for k in range(int(end / period) + 1):
+        times.axvline(k * period, color="black", alpha=0.12 if k else 0.4, linewidth=0.8)
+    times.set_yticks(range(len(names)), names)
+    times.set_ylim(-0.7, len(names) - 0.3)
+    times.set_xlim(-0.2, end + 0.2)
+    times.set_xlabel(f"end time [s] (grid: decisions, every {period:g} s)")
+    times.set_title("when each episode ended", fontsize=9)
+    figure.suptitle(f"{task.name}: gamma {task.gamma:g}, "
+                    f"{sum(counts[n] for n in success)}/{len(records)} successes", fontsize=10)
     figure.savefig(path, dpi=90)
     return Path(path)

@@ -3,8 +3,9 @@
 A task names the abstract actions (directives, their arguments expressions evaluated against
 the humanoid's state when an action is chosen), how long each is held (`decision_period`), the
 state abstraction (named feature expressions), reward and termination (expressions of the
-state *after* a decision period), the discount, the DAC-MDP hyper-parameters, how data are
-collected and relabelled, and how the plan is evaluated. docs/planning.md describes the format.
+state *after* a decision period and of the action taken: `action == swing`), the discount, the
+DAC-MDP hyper-parameters, how data are collected and relabelled, and how the plan is
+evaluated. docs/planning.md describes the format.
 
 Loading validates everything at once, like the FSM loader, and reuses its machinery: YAML is
 composed with fsm.loader.compose (positions of every node), schema errors are described by
@@ -37,12 +38,16 @@ SCHEMA_PATH = Path(__file__).with_name("task_schema.json")
 TASK_SUFFIX = ".plan.yaml"
 FINGERPRINT_VERSION = 1
 DECIDE_STATE = "decide"  # the compiled FSM's decision state; outcomes may not use the name
+# Rewards, terminations and outcomes may read the action taken (the one held over the decision
+# period): `action`, compared with an action's name, `action == swing` (action names are
+# numbers there: their index in `actions`). The expression language has no strings.
+ACTION_NAME = "action"
 
 # Features, rewards, terminations and action arguments must be functions of the state, so
 # the seeded draws (random, uniform, choice) are left out; start poses may use them.
 PLANNER_FUNCTIONS: Mapping[str, FunctionSig] = {
     name: sig for name, sig in STANDARD_FUNCTIONS.items() if RNG_KEY not in sig.requires}
-RESERVED_NAMES = {*HUMANOID_NAMES, *STATE_NAMES, *CONSTANTS, *STANDARD_FUNCTIONS}
+RESERVED_NAMES = {*HUMANOID_NAMES, *STATE_NAMES, *CONSTANTS, *STANDARD_FUNCTIONS, ACTION_NAME}
 
 
 class TaskValidationError(FSMValidationError):
@@ -93,8 +98,9 @@ class Collection:
 @dataclass(frozen=True)
 class Outcome:
     name: str
-    when: str  # a guard over the humanoid and the goals
+    when: str  # a guard over the humanoid, the goals and `action` (the action being held)
     success: bool = False
+    reads_action: bool = False  # `when` reads `action`: the plan's FSM records its choices
 
 
 @dataclass(frozen=True)
@@ -122,6 +128,7 @@ class CompiledTask:
     termination: CompiledExpr
     actions: list[CompiledDirective]
     state_names: frozenset[str]  # humanoid names the features and action arguments read
+    feature_state_names: frozenset[str] = frozenset()  # humanoid names the features read
 
 
 @dataclass
@@ -157,15 +164,48 @@ class PlanTask:
     def goal_names(self) -> list[str]:
         return list(self.goals)
 
+    @property
+    def outcomes_read_action(self) -> bool:
+        return any(o.reads_action for o in self.evaluation.outcomes)
+
+    def action_index(self, action: int | str) -> int:
+        """An action's index from its index or name."""
+        if isinstance(action, str):
+            if action not in self.actions:
+                raise ValueError(f"unknown action '{action}'"
+                                 + suggestion(action, self.actions))
+            return self.action_names.index(action)
+        index = int(action)
+        if not 0 <= index < len(self.actions):
+            raise ValueError(f"action index {index} out of range for {len(self.actions)} "
+                             f"actions")
+        return index
+
+    def action_env(self, action: int | str | None = None) -> dict[str, float]:
+        """What rewards, terminations and outcomes read about actions: every action's name
+        (its index) and, given the action taken, `action`."""
+        env = {name: float(i) for i, name in enumerate(self.actions)}
+        if action is not None:
+            env[ACTION_NAME] = float(self.action_index(action))
+        return env
+
     # --- evaluation against a humanoid env (fsm.expr.humanoid_env + goal values)
     def features_of(self, env: Mapping[str, Any]) -> np.ndarray:
         return np.array([e.evaluate(env) for e in self.compiled.features], dtype=np.float64)
 
-    def reward_of(self, env: Mapping[str, Any]) -> float:
-        return float(self.compiled.reward.evaluate(env))
+    def reward_of(self, env: Mapping[str, Any], action: int | str | None = None) -> float:
+        """The reward of a transition ending in `env` (the next state) after `action`."""
+        return float(self.compiled.reward.evaluate(self._with_action(env, action)))
 
-    def terminated(self, env: Mapping[str, Any]) -> bool:
-        return bool(self.compiled.termination.evaluate(env))
+    def terminated(self, env: Mapping[str, Any], action: int | str | None = None) -> bool:
+        """Whether a transition ending in `env` after `action` ends the episode."""
+        return bool(self.compiled.termination.evaluate(self._with_action(env, action)))
+
+    def _with_action(self, env: Mapping[str, Any], action: int | str | None
+                     ) -> Mapping[str, Any]:
+        if action is None and ACTION_NAME in env:
+            return env  # relabelling's envs carry the action (and the names) already
+        return {**env, **self.action_env(action)}
 
     def directive(self, action: int, env: Mapping[str, Any], registry: Mapping[str, Any]) -> Any:
         """The directive of action `action` with its arguments evaluated in `env`."""
@@ -344,6 +384,10 @@ class _Builder:
         data = self.data
         goals = self.goals(_mapping(data.get("goals")))
         names = {**HUMANOID_NAMES, **{g: Type.VEC2 for g in goals}}
+        self.action_names = self.check_action_names(_mapping(data.get("actions")), goals)
+        # Rewards, terminations and outcomes also see the action taken and the actions' names.
+        acted = {**{a: Type.NUMBER for a in self.action_names}, **names,
+                 ACTION_NAME: Type.NUMBER}
         features, compiled_features = {}, []
         for fname, value in _mapping(data.get("features")).items():
             if fname in goals:
@@ -352,9 +396,9 @@ class _Builder:
             features[fname] = value_source(value) if value is not None else ""
             compiled_features.append(compiled)
         reward_value = data.get("reward", 0.0)
-        reward = self.compiler.expr(reward_value, ("reward",), names, NUMBER)
+        reward = self.acted_expr(reward_value, ("reward",), acted, NUMBER)
         termination_value = data.get("termination", False)
-        termination = self.compiler.expr(termination_value, ("termination",), names, BOOL)
+        termination = self.acted_expr(termination_value, ("termination",), acted, BOOL)
         actions, compiled_actions = self.actions(_mapping(data.get("actions")), goals)
         self.flush(self.compiler)
         task = PlanTask(
@@ -369,7 +413,7 @@ class _Builder:
             collection=self.collection(_mapping(data.get("collection"))),
             relabel_copies=_integer(_mapping(data.get("relabel")).get("goals"), 32),
             relabel_seed=_integer(_mapping(data.get("relabel")).get("seed"), 0),
-            evaluation=self.evaluation(_mapping(data.get("evaluation")), goals),
+            evaluation=self.evaluation(_mapping(data.get("evaluation")), goals, acted),
             action_data=_plain(_mapping(data.get("actions"))),
             compiled=None,  # type: ignore[arg-type]
             file=self.file, text=self.text)
@@ -381,10 +425,42 @@ class _Builder:
             for action in compiled_actions:
                 for _, expr in _directive_exprs(action):
                     state_names |= names_read(expr)
+            feature_names = set()
+            for expr in compiled_features:
+                feature_names |= names_read(expr)
             task.compiled = CompiledTask(compiled_features, reward, termination,
                                          compiled_actions,
-                                         frozenset(state_names & set(HUMANOID_NAMES)))
+                                         frozenset(state_names & set(HUMANOID_NAMES)),
+                                         frozenset(feature_names & set(HUMANOID_NAMES)))
         return task
+
+    # --- the action taken, in rewards, terminations and outcomes
+    def check_action_names(self, raw: dict, goals: Mapping[str, Goal]) -> list[str]:
+        """The actions' names, which are names in rewards, terminations and outcomes; those
+        that would shadow a built-in name or a goal are reported and left out there."""
+        usable = []
+        for name in raw:
+            if not isinstance(name, str):
+                continue  # reported by the schema
+            if name in RESERVED_NAMES or name in goals:
+                what = "a goal's name" if name in goals else "a built-in name"
+                self.report(("actions", name),
+                            f"'{name}' is {what}; actions are names in rewards, terminations "
+                            f"and outcomes (action == {name}): choose another", at_key=True)
+            else:
+                usable.append(name)
+        return usable
+
+    def acted_expr(self, value: Any, path: tuple, names: Mapping[str, Type],
+                   expected: frozenset[Type]) -> CompiledExpr | None:
+        """An expression that may compare the action taken with actions' names."""
+        before = len(self.compiler.diagnostics)
+        compiled = self.compiler.expr(value, path, names, expected)
+        if compiled is not None and len(self.compiler.diagnostics) == before:
+            for column, message in action_misuses(value_source(value), self.action_names):
+                where = {"expr_column": column} if isinstance(value, str) else {}
+                self.diagnostics.append(diagnose(self.source, path, message, **where))
+        return compiled
 
     # --- sections
     def goals(self, raw: dict) -> dict[str, Goal]:
@@ -469,9 +545,9 @@ class _Builder:
             start=self.start(_mapping(raw.get("start")), ("collection", "start"), {}),
             poses=poses)
 
-    def evaluation(self, raw: dict, goals: Mapping[str, Goal]) -> Evaluation:
+    def evaluation(self, raw: dict, goals: Mapping[str, Goal],
+                   names: Mapping[str, Type]) -> Evaluation:
         goal_types = {g: Type.VEC2 for g in goals}
-        names = {**HUMANOID_NAMES, **goal_types}
         outcomes = []
         for name, spec in _mapping(raw.get("outcomes")).items():
             spec = _mapping(spec)
@@ -480,8 +556,10 @@ class _Builder:
                 what = "the decision state's name" if name == DECIDE_STATE else "a goal's name"
                 self.report(path, f"'{name}' is {what}; choose another", at_key=True)
             when = spec.get("when", False)
-            self.compiler.expr(when, path + ("when",), names, BOOL)
-            outcomes.append(Outcome(name, value_source(when), spec.get("success") is True))
+            compiled = self.acted_expr(when, path + ("when",), names, BOOL)
+            reads = compiled is not None and ACTION_NAME in compiled.names
+            outcomes.append(Outcome(name, value_source(when), spec.get("success") is True,
+                                    reads))
         self.flush(self.compiler)
         heatmap = None
         raw_map = raw.get("heatmap")
@@ -511,6 +589,76 @@ class _Builder:
                 self.report(path + (axis,), f"empty {axis} range [{r[0]:g}, {r[1]:g}]")
             ranges[axis] = r
         return Heatmap(goal, ranges["x"], ranges["y"], _integer(raw.get("resolution"), 41))
+
+
+def _name_spans(source: str) -> tuple[str, int, ast.AST] | None:
+    """(the flattened source, its indent, the parsed tree), as fsm.expr.compile_expr sees it."""
+    flat = source.replace("\n", " ")
+    stripped = flat.lstrip()
+    try:
+        tree = ast.parse(stripped, mode="eval")
+    except SyntaxError:
+        return None
+    return flat, len(flat) - len(stripped), tree
+
+
+def _column(flat: str, indent: int, node: ast.AST) -> int:
+    """fsm.expr's 1-based column of a node (ast offsets count UTF-8 bytes)."""
+    prefix = flat[indent:].encode()[:node.col_offset].decode(errors="ignore")
+    return indent + len(prefix) + 1
+
+
+def action_misuses(source: str, action_names: Sequence[str]) -> list[tuple[int, str]]:
+    """(column, message) for every use of `action` or an action's name other than comparing
+    the two with == or != (`action == swing`): they are numbers only so that the comparison
+    type-checks."""
+    parsed = _name_spans(source)
+    if parsed is None:
+        return []
+    flat, indent, tree = parsed
+    actions = set(action_names)
+
+    def named(node: ast.AST, names: set[str]) -> bool:
+        return isinstance(node, ast.Name) and node.id in names
+
+    fine: set[int] = set()
+    for node in ast.walk(tree):
+        if (isinstance(node, ast.Compare) and len(node.ops) == 1
+                and isinstance(node.ops[0], (ast.Eq, ast.NotEq))):
+            pair = (node.left, node.comparators[0])
+            for one, other in (pair, pair[::-1]):
+                if named(one, {ACTION_NAME}) and named(other, actions):
+                    fine |= {id(one), id(other)}
+    out = []
+    for node in ast.walk(tree):
+        if not isinstance(node, ast.Name) or id(node) in fine:
+            continue
+        example = next(iter(action_names), "walk")
+        if node.id == ACTION_NAME:
+            out.append((_column(flat, indent, node),
+                        f"'{ACTION_NAME}' (the action taken) can only be compared with an "
+                        f"action's name: {ACTION_NAME} == {example}"))
+        elif node.id in actions:
+            out.append((_column(flat, indent, node),
+                        f"'{node.id}' is an action; compare the action taken with it: "
+                        f"{ACTION_NAME} == {node.id}"))
+    return sorted(out)
+
+
+def with_action_indices(source: str, task: "PlanTask") -> str:
+    """`source` with every action's name replaced by its index (`action == swing` ->
+    `action == 5`), for the plan's FSM, where `action` is a number variable."""
+    parsed = _name_spans(source)
+    if parsed is None:
+        return source
+    flat, indent, tree = parsed
+    spans = sorted(((n.col_offset, n.end_col_offset, task.action_names.index(n.id))
+                    for n in ast.walk(tree)
+                    if isinstance(n, ast.Name) and n.id in task.actions), reverse=True)
+    text = flat[indent:].encode()
+    for start, end, index in spans:
+        text = text[:start] + str(index).encode() + text[end:]
+    return flat[:indent] + text.decode()
 
 
 def _directive_args(compiled: CompiledDirective) -> Iterable[tuple[str, Any]]:

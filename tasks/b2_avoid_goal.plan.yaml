@@ -11,6 +11,10 @@ actions:                        # directives; arguments are evaluated when the a
   turn_left: {joystick: {velocity: 0.5, heading: "heading + pi / 4"}}
   turn_right: {joystick: {velocity: 0.5, heading: "heading - pi / 4"}}
   stand: {joystick: {velocity: 0.0, heading: "heading"}}
+  swing:                        # a sword swing standing (upper body: the clip); pays and
+    combine:                    # ends the episode only in c1/c2
+      upper: {clip: {name: Standoff_Swing}}
+      lower: {joystick: {velocity: 0.0, heading: "heading"}}
 goals:                          # vec2 parameters; relabelled after collection
   goal: {region: [[-6, 6], [-6, 6]], eval: [3.0, 2.0]}
 features:                       # the abstract state, in the humanoid's heading frame
@@ -20,16 +24,16 @@ features:                       # the abstract state, in the humanoid's heading 
 reward: "-(1.0 if distance_to(goal) < 0.5 else -0.02 * distance_to(goal))"   # b1's, negated
 termination: "distance_to(goal) < 0.5 or fallen"
 dacmdp: {k: 5, C: 1.0, k_pi: 11, weighting: uniform, scale: diameter}
-collection:                     # random actions, no goal; shared by every b* task
+collection:                     # random actions, no goal; shared by every b*, c* task
   n_humanoids: 16
-  episodes: 8
+  episodes: 20
   steps: 40                     # decisions per episode
   seed: 0
   start: {position: [0.0, 0.0], heading: "uniform(-pi, pi)"}
   poses: [null]
 relabel: {goals: 32, seed: 0}
 evaluation:
-  episodes: 10
+  episodes: 20                  # seeds 1000-1019
   seed: 1000
   timeout: 20.0
   start: {position: [0.0, 0.0], heading: "uniform(-pi, pi)"}

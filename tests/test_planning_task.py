@@ -17,7 +17,8 @@ from planning.task import (TaskValidationError, fingerprint, load_task, load_tas
 from test_fsm_standins import CATALOG, REAL_CLIPS, REGISTRY
 
 TASKS = Path(__file__).resolve().parent.parent / "tasks"
-DEMOS = ["b1_reach_goal", "b2_avoid_goal", "b3_discount_low", "b3_discount_high"]
+DEMOS = ["b1_reach_goal", "b2_avoid_goal", "b3_discount_low", "b3_discount_high",
+         "c1_swing_now", "c2_goal_first"]
 REAL = Catalog(registry=REAL_REGISTRY, clips=REAL_CLIPS or None)
 
 MINIMAL = """\
@@ -58,7 +59,7 @@ def errors(text, catalog=CATALOG):
 def test_demo_tasks_validate_against_the_real_builders(name):
     task = load_task_file(TASKS / f"{name}.plan.yaml", REAL)
     assert task.name == name
-    assert task.action_names == ["walk", "run", "turn_left", "turn_right", "stand"]
+    assert task.action_names == ["walk", "run", "turn_left", "turn_right", "stand", "swing"]
     assert all(n.endswith(("_x", "_y")) or n == "speed" for n in task.feature_names)
     assert any(o.success for o in task.evaluation.outcomes)
 
@@ -66,7 +67,7 @@ def test_demo_tasks_validate_against_the_real_builders(name):
 def test_demos_share_their_data_and_differ_in_reward_or_discount():
     tasks = {n: load_task_file(TASKS / f"{n}.plan.yaml", CATALOG) for n in DEMOS}
     prints = {fingerprint(t.collection_settings("mhc")) for t in tasks.values()}
-    assert len(prints) == 1  # one collection serves all four (zero-shot reuse)
+    assert len(prints) == 1  # one collection serves all six (zero-shot reuse)
     b1, b2 = tasks["b1_reach_goal"], tasks["b2_avoid_goal"]
     env = env_at(0, 0, 0, goal=[3.0, 0.0])
     assert b2.reward_of(env) == pytest.approx(-b1.reward_of(env))
@@ -75,6 +76,21 @@ def test_demos_share_their_data_and_differ_in_reward_or_discount():
     assert (low.gamma, high.gamma) == (0.5, 0.99)
     assert low.features == high.features and low.reward == high.reward
     assert low.goals == high.goals
+    # The swing pays and ends the episode in c1/c2 only; elsewhere it is one more way to stand.
+    swing, walk = "swing", "walk"
+    for name in ("b1_reach_goal", "b2_avoid_goal"):
+        task = tasks[name]
+        assert task.reward_of(env, swing) == task.reward_of(env, walk) == task.reward_of(env)
+        assert not task.terminated(env, swing)
+    c1, c2 = tasks["c1_swing_now"], tasks["c2_goal_first"]
+    assert (c1.gamma, c2.gamma) == (0.9, 0.999)
+    assert c1.reward == c2.reward and c1.termination == c2.termination
+    at_goal = env_at(3, 0.2, 0, goal=[3.0, 0.0])
+    for task in (c1, c2):
+        assert task.reward_of(env, swing) == 1.0 and task.terminated(env, swing)
+        assert task.reward_of(at_goal, walk) == 3.0 and task.terminated(at_goal, walk)
+        assert task.reward_of(env, walk) == pytest.approx(-0.06)
+        assert not task.terminated(env, walk)
 
 
 def test_minimal_task_defaults_and_model():

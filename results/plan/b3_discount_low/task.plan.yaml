@@ -14,6 +14,10 @@ actions:                        # directives; arguments are evaluated when the a
   turn_left: {joystick: {velocity: 0.5, heading: "heading + pi / 4"}}
   turn_right: {joystick: {velocity: 0.5, heading: "heading - pi / 4"}}
   stand: {joystick: {velocity: 0.0, heading: "heading"}}
+  swing:                        # a sword swing standing (upper body: the clip); pays and
+    combine:                    # ends the episode only in c1/c2
+      upper: {clip: {name: Standoff_Swing}}
+      lower: {joystick: {velocity: 0.0, heading: "heading"}}
 goals:
   near: {region: [[-4, 4], [-4, 4]], eval: [2.0, 1.0]}
   far: {region: [[-8, 8], [-8, 8]], eval: [6.0, 0.0]}
@@ -26,9 +30,9 @@ features:
 reward: "1.0 if distance_to(near) < 0.5 else (3.0 if distance_to(far) < 0.5 else 0.0)"
 termination: "distance_to(near) < 0.5 or distance_to(far) < 0.5 or fallen"
 dacmdp: {k: 5, C: 1.0, k_pi: 11, weighting: uniform, scale: diameter}
-collection:                     # random actions, no goal; shared by every b* task
+collection:                     # random actions, no goal; shared by every b*, c* task
   n_humanoids: 16
-  episodes: 8
+  episodes: 20
   steps: 40                     # decisions per episode
   seed: 0
   start: {position: [0.0, 0.0], heading: "uniform(-pi, pi)"}
