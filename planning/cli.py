@@ -69,7 +69,9 @@ def run_plan(task: PlanTask, out_dir: str | Path, make_executor: ExecutorFactory
     data = collected.dataset
 
     clock = time.perf_counter()
-    relabelled = relabel(task, data)
+    # Relabelled with every action's index (rewards may read `action == swing`), then cut to
+    # the tuples of the actions the plan may choose: the DAC-MDP's data.
+    relabelled = relabel(task, data).with_actions(task.plan_actions)
     timings["relabel"] = time.perf_counter() - clock
     clock = time.perf_counter()
     mdp = build_mdp(relabelled, task.dacmdp)
@@ -79,8 +81,10 @@ def run_plan(task: PlanTask, out_dir: str | Path, make_executor: ExecutorFactory
     timings["solve"] = time.perf_counter() - clock
     policy = lift_policy(mdp, solution)
     policy.save(out_dir / "policy.npz")
+    only = ("" if task.plan_actions == task.action_names
+            else f" taking {', '.join(task.plan_actions)}")
     log(f"{task.name}: {len(data)} transitions x {task.relabel_copies if task.goals else 1} "
-        f"relabellings = {len(relabelled)} tuples, {mdp.n_states} states; "
+        f"relabellings: {len(relabelled)} tuples{only}, {mdp.n_states} states; "
         f"{solution.method} ({solution.iterations} iterations, residual "
         f"{solution.residual:.2g})")
 
@@ -141,7 +145,8 @@ def run_plan(task: PlanTask, out_dir: str | Path, make_executor: ExecutorFactory
         for name in task.goals}
     summary["planner"] = {
         "gamma": task.gamma, "dacmdp": task.dacmdp.to_dict(),
-        "features": task.feature_names, "actions": task.action_names,
+        "features": task.feature_names, "actions": task.plan_actions,
+        "collected_actions": task.action_names,
         "motion_transitions": len(data), "tuples": len(relabelled),
         "mdp_states": mdp.n_states, "solver": solution.method,
         "iterations": solution.iterations, "residual": solution.residual,

@@ -122,6 +122,25 @@ class TransitionDataset:
                                  feature_names=self.feature_names,
                                  raw={name: value[index] for name, value in self.raw.items()})
 
+    def with_actions(self, names: Sequence[str]) -> "TransitionDataset":
+        """The tuples taking one of the actions `names`, re-indexed into `names`: the data of
+        a planner that may only choose those (the others' tuples, next states included, are
+        dropped)."""
+        names = list(names)
+        unknown = [n for n in names if n not in self.action_names]
+        if unknown:
+            raise ValueError(f"unknown action '{unknown[0]}'; the data's actions are "
+                             f"{self.action_names}")
+        if names == self.action_names:
+            return self
+        index = np.full(self.n_actions, -1)
+        index[[self.action_names.index(n) for n in names]] = np.arange(len(names))
+        keep = index[self.a] >= 0
+        return TransitionDataset(s=self.s[keep], a=index[self.a[keep]], r=self.r[keep],
+                                 s2=self.s2[keep], done=self.done[keep], action_names=names,
+                                 feature_names=self.feature_names,
+                                 raw={name: value[keep] for name, value in self.raw.items()})
+
     # -- files --------------------------------------------------------------------------------
 
     def save(self, path: str | os.PathLike) -> None:

@@ -26,6 +26,10 @@ instead of choosing itself. Guards read action names as their indices (`action =
       on_entry: [set: {at_heading: heading, ..., action: "policy_action(goal)"}]
       directive: {policy: {action: action, heading: at_heading, ..., goal: goal}}
 
+A task planning with some of its actions (`plan_actions`) has a policy over those only,
+indexed among them; the builder and `policy_action` translate its choice into the task's
+index (its place in `actions`), which is what guards, rewards and outcomes compare with.
+
 `registry_with_policy(base, lifted_policy, task)` is the registry to run the machine with,
 `plan_catalog(base, lifted_policy, task, clips)` the catalog (that registry and, for machines
 using it, `policy_action`). FSM directive arguments are expressions, so the policy file cannot
@@ -64,10 +68,12 @@ class PlannedAction:
         if policy.feature_names != task.feature_names:
             raise ValueError(f"the policy's features {policy.feature_names} are not the "
                              f"task's {task.feature_names}")
-        if policy.action_names != task.action_names:
+        if policy.action_names != task.plan_actions:
             raise ValueError(f"the policy's actions {policy.action_names} are not the "
-                             f"task's {task.action_names}")
+                             f"task's plan actions {task.plan_actions}")
         self.policy, self.task, self.registry = policy, task, registry
+        # The policy's action i is the task's action_index(policy.action_names[i]).
+        self.task_action = [task.action_index(name) for name in policy.action_names]
         self.argument_names = builder_arguments(task)
         # FSM validation reads the signature: every snapshot name and goal is required.
         self.__signature__ = inspect.Signature(
@@ -79,21 +85,26 @@ class PlannedAction:
         chosen = values.pop(ACTION_NAME, None)  # the machine's `action`, when it records it
         env = {name: as_runtime_value(v) for name, v in values.items()}
         features = self.task.features_of(env)
-        action = int(self.policy.act(features)) if chosen is None else int(chosen)
+        action = self.choose(features) if chosen is None else int(chosen)
         name = self.task.action_names[action]
         self.counts[name] += 1
         self.last = (features, name)
         return self.task.directive(action, env, self.registry)
 
+    def choose(self, features: np.ndarray) -> int:
+        """The task's index of the policy's action for these features."""
+        return self.task_action[int(self.policy.act(features))]
+
     def function(self) -> FunctionSig:
-        """`policy_action(<goals>)`: the policy's action index at the current state."""
+        """`policy_action(<goals>)`: the task's index of the policy's action at the current
+        state."""
         task = self.task
         reads = tuple(n for n in HUMANOID_NAMES if n in task.compiled.feature_state_names)
 
         def policy_action(env: Mapping[str, Any], *goals: Any) -> float:
             values = {n: env[n] for n in reads}
             values.update(zip(task.goal_names, goals))
-            return float(self.policy.act(task.features_of(values)))
+            return float(self.choose(task.features_of(values)))
         return FunctionSig(policy_action, tuple(frozenset({Type.VEC2}) for _ in task.goals),
                            Type.NUMBER, requires=reads,
                            doc=f"the index of the action the plan for {task.name} takes here")
@@ -191,8 +202,8 @@ def plan_machine(task: PlanTask, policy_file: str = "policy.npz",
     transitions = [Transition(o.name, with_action_indices(o.when, task) if o.reads_action
                               else o.when) for o in task.evaluation.outcomes]
     transitions.append(Transition(DECIDE_STATE, f"time_in_state >= {period!r}"))
-    actions = (", ".join(f"{name} ({i})" for i, name in enumerate(task.action_names))
-               if recorded else ", ".join(task.action_names))
+    actions = (", ".join(f"{name} ({task.action_index(name)})" for name in task.plan_actions)
+               if recorded else ", ".join(task.plan_actions))
     decide = State(
         name=DECIDE_STATE,
         description=(f"every {period:g} s the DAC-MDP policy ({policy_file}) picks one of "

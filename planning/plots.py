@@ -33,7 +33,7 @@ class ValueMap(NamedTuple):
     xs: np.ndarray  # (nx,) goal x in the heading frame
     ys: np.ndarray  # (ny,)
     V: np.ndarray  # (ny, nx)
-    action: np.ndarray  # (ny, nx) greedy action index
+    action: np.ndarray  # (ny, nx) greedy action: its index in task.actions
     heatmap: Heatmap
 
 
@@ -55,8 +55,9 @@ def value_map(task: PlanTask, policy: LiftedPolicy, height: float = DEFAULT_HEIG
             points.append(task.features_of(env))
     Q = policy.q_values(np.array(points))
     shape = (len(ys), len(xs))
-    return ValueMap(xs, ys, Q.max(axis=1).reshape(shape), Q.argmax(axis=1).reshape(shape),
-                    heatmap)
+    task_index = np.array([task.action_index(name) for name in policy.action_names])
+    return ValueMap(xs, ys, Q.max(axis=1).reshape(shape),
+                    task_index[Q.argmax(axis=1)].reshape(shape), heatmap)
 
 
 def plot_value_map(task: PlanTask, policy: LiftedPolicy, path: str | Path,
@@ -76,8 +77,8 @@ def plot_value_map(task: PlanTask, policy: LiftedPolicy, path: str | Path,
                  norm=BoundaryNorm(np.arange(n + 1) - 0.5, n), aspect="equal",
                  interpolation="nearest")
     right.set_title(f"greedy action with {vm.heatmap.goal} there", fontsize=9)
-    for i, name in enumerate(task.action_names):
-        right.plot([], [], "s", color=f"C{i}", label=name)
+    for name in policy.action_names:  # colours by the task's index, as in every task
+        right.plot([], [], "s", color=f"C{task.action_index(name)}", label=name)
     right.legend(loc="upper right", fontsize=7, framealpha=0.8)
     for axes in (left, right):
         axes.annotate("", xy=(0.8, 0.0), xytext=(0.0, 0.0),

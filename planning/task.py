@@ -1,7 +1,8 @@
 """Planning tasks declared in YAML (`*.plan.yaml`, JSON Schema in planning/task_schema.json).
 
 A task names the abstract actions (directives, their arguments expressions evaluated against
-the humanoid's state when an action is chosen), how long each is held (`decision_period`), the
+the humanoid's state when an action is chosen) and those of them the plan may choose
+(`plan_actions`: the data cover all), how long each is held (`decision_period`), the
 state abstraction (named feature expressions), reward and termination (expressions of the
 state *after* a decision period and of the action taken: `action == swing`), the discount, the
 DAC-MDP hyper-parameters, how data are collected and relabelled, and how the plan is
@@ -138,6 +139,7 @@ class PlanTask:
     decision_period: float
     gamma: float
     actions: dict[str, Directive]  # name -> directive, arguments as written
+    plan_actions: list[str]  # the actions the plan may choose (default all), `actions` order
     goals: dict[str, Goal]
     features: dict[str, str]  # name -> expression source
     reward: str
@@ -226,8 +228,8 @@ class PlanTask:
     def collection_settings(self, executor_id: str) -> dict[str, Any]:
         """What the collected motion depends on: actions, decision period, collection, executor.
 
-        Features, rewards, goals and gamma are not in it: data collected for one task serve
-        every task that shares these (reach / avoid / discount demos, zero-shot).
+        Features, rewards, goals, gamma and plan_actions are not in it: data collected for one
+        task serve every task that shares these (reach / avoid / discount demos, zero-shot).
         """
         return {"fingerprint_version": FINGERPRINT_VERSION,
                 "decision_period": self.decision_period, "actions": self.action_data,
@@ -408,6 +410,8 @@ class _Builder:
             decision_period=_number(data.get("decision_period"), 0.5),
             gamma=_number(data.get("gamma"), 0.95),
             actions=actions, goals=goals, features=features,
+            plan_actions=self.plan_actions(data.get("plan_actions"),
+                                           _mapping(data.get("actions"))),
             reward=value_source(reward_value), termination=value_source(termination_value),
             dacmdp=self.dacmdp(_mapping(data.get("dacmdp")), data.get("gamma")),
             collection=self.collection(_mapping(data.get("collection"))),
@@ -450,6 +454,25 @@ class _Builder:
             else:
                 usable.append(name)
         return usable
+
+    def plan_actions(self, raw: Any, actions: Mapping[str, Any]) -> list[str]:
+        """The actions the plan may choose, in `actions` order: all of them unless
+        `plan_actions` names some (an empty list and non-names are the schema's to report)."""
+        if not isinstance(raw, list):
+            return list(actions)
+        listed: dict[str, int] = {}
+        for i, name in enumerate(raw):
+            if not isinstance(name, str):
+                continue
+            if name in listed:
+                self.report(("plan_actions", i), f"'{name}' is listed twice (first as "
+                                                 f"plan_actions[{listed[name]}])")
+            elif name not in actions:
+                self.report(("plan_actions", i), f"unknown action '{name}'"
+                            + suggestion(name, actions))
+            else:
+                listed[name] = i
+        return [name for name in actions if name in listed] or list(actions)
 
     def acted_expr(self, value: Any, path: tuple, names: Mapping[str, Type],
                    expected: frozenset[Type]) -> CompiledExpr | None:

@@ -28,8 +28,12 @@ TASKS = Path(__file__).resolve().parent.parent / "tasks"
 PNG = b"\x89PNG\r\n\x1a\n"
 
 
-def small(name, humanoids=6, episodes=2, steps=20, copies=16, eval_episodes=3):
-    """A demo task with less data and fewer evaluation episodes (the stand-in is simple)."""
+def small(name, humanoids=6, episodes=2, steps=20, copies=64, eval_episodes=3):
+    """A demo task with less data and fewer evaluation episodes (the stand-in is simple).
+
+    With so few transitions the relabelled goals must be many: at 16 copies b2's plan (0.02
+    a metre farther per decision) was at the mercy of the distance cost of sparse neighbours
+    and one of its episodes stood still (planning without the swing, 1/6 fewer tuples)."""
     task = load_task_file(TASKS / f"{name}.plan.yaml", CATALOG)
     collection = dataclasses.replace(task.collection, n_humanoids=humanoids,
                                      episodes=episodes, steps=steps)
@@ -70,7 +74,12 @@ def test_plan_writes_policy_fsm_episodes_summary_and_plots(reach):
         assert sum(episode["decisions"].values()) == int(np.ceil(episode["end_time"] / 0.5))
     planner = summary["planner"]
     assert planner["motion_transitions"] == 6 * 2 * 20
-    assert planner["tuples"] == 16 * 240 and planner["converged"]
+    # b1 plans without the swing: the relabellings of the other actions' transitions.
+    data = plan_cli.load_collection(out / "data.npz").dataset
+    assert planner["actions"] == task.plan_actions == task.action_names[:-1]
+    assert planner["tuples"] == task.relabel_copies * int(
+        np.sum(data.a != task.action_index("swing")))
+    assert planner["converged"]
     assert summary["data"]["reused"] is False and summary["data"]["executor"] == "standin"
     policy = LiftedPolicy.load(out / "policy.npz")
     assert policy.feature_names == task.feature_names and policy.gamma == task.gamma

@@ -14,6 +14,7 @@ actions:                        # directives; arguments are evaluated when the a
     combine:                    # ends the episode only in c1/c2
       upper: {clip: {name: Standoff_Swing}}
       lower: {joystick: {velocity: 0.0, heading: "heading"}}
+plan_actions: [walk, run, turn_left, turn_right, stand]   # not the swing: it pays in c1/c2 only
 goals:                          # vec2 parameters; relabelled after collection
   goal: {region: [[-6, 6], [-6, 6]], eval: [3.0, 2.0]}
 features:                       # the abstract state, in the humanoid's heading frame

@@ -14,7 +14,7 @@ start:
 initial: decide
 states:
   decide:
-    description: "every 0.5 s the DAC-MDP policy (policy.npz) picks one of walk, run, turn_left, turn_right, stand, swing from the features goal_x, goal_y, speed"
+    description: "every 0.5 s the DAC-MDP policy (policy.npz) picks one of walk, run, turn_left, turn_right, stand from the features goal_x, goal_y, speed"
     directive:
       policy: {pos: at_pos, heading: at_heading, speed: at_speed, goal: goal}
     on_entry:

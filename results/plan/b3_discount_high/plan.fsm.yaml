@@ -15,7 +15,7 @@ start:
 initial: decide
 states:
   decide:
-    description: "every 0.5 s the DAC-MDP policy (policy.npz) picks one of walk, run, turn_left, turn_right, stand, swing from the features near_x, near_y, far_x, far_y, speed"
+    description: "every 0.5 s the DAC-MDP policy (policy.npz) picks one of walk, run, turn_left, turn_right, stand from the features near_x, near_y, far_x, far_y, speed"
     directive:
       policy: {pos: at_pos, heading: at_heading, speed: at_speed, near: near, far: far}
     on_entry:

@@ -18,6 +18,7 @@ actions:                        # directives; arguments are evaluated when the a
     combine:                    # ends the episode only in c1/c2
       upper: {clip: {name: Standoff_Swing}}
       lower: {joystick: {velocity: 0.0, heading: "heading"}}
+plan_actions: [walk, run, turn_left, turn_right, stand]   # not the swing: it pays in c1/c2 only
 goals:
   near: {region: [[-4, 4], [-4, 4]], eval: [2.0, 1.0]}
   far: {region: [[-8, 8], [-8, 8]], eval: [6.0, 0.0]}
