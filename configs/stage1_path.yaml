@@ -1,4 +1,4 @@
-# Curriculum step 5 (warm start from step 4, runs/stage1_joystick/policy.pt at 3.6M samples).
+# Curriculum step 5 (warm start from step 4, runs/stage1_joystick/policy.pt at 3.93M samples).
 # Under a walk's root-only directive steps 3 and 4 stood still: WalkForward01 masked to `root`
 # moved the pelvis 0.3 m in 8.8 s where the clip walks 5.7 m (tests/test_env.py
 # test_a_velocity_only_directive_drifts_when_its_path_is_left_behind has the rule). Standing
@@ -25,4 +25,4 @@ env:
 network: {log_std: -2.9}
 ppo: {steps_per_env: 32, epochs: 5, minibatch: 1024, lr: 0.0002, desired_kl: 0.01}
 run: {name: stage1_path, max_wall_s: 9000, save_every: 10, eval_every: 10, eval_clips: 16, eval_steps: 150,
-      torch_threads: 2, init_from: runs/stage1_joystick/policy.pt}  # step 4 at 3.6M samples
+      torch_threads: 2, init_from: runs/stage1_joystick/policy.pt}  # step 4 at 3.93M samples

@@ -26,7 +26,7 @@ from mhc_core.executor_api import HumanoidState
 from planning.policy import LiftedPolicy
 from planning.task import Heatmap, PlanTask
 
-DEFAULT_HEIGHT = 0.89  # m, a standing pelvis (mhc_core.directives.builders.STAND_HEIGHT)
+DEFAULT_HEIGHT = 0.73  # m, a standing pelvis (mhc_core.directives.builders.STAND_HEIGHT)
 
 
 class ValueMap(NamedTuple):

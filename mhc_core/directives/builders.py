@@ -18,7 +18,10 @@ from mhc_core.directives.masks import preset
 from mhc_core.motion.library import LIBRARY_FPS, MotionLibrary, load_library
 from mhc_core.skeleton import LOWER_BODY, UPPER_BODY
 
-STAND_HEIGHT = 0.89  # m: the data's median standing pelvis height
+# m: the data's median pelvis height over its walks, runs, turns and idles (0.726; 0.719 over all
+# 87 clips). It was 0.89, above every walk the controller learnt from: there the shipped
+# checkpoint leans into a faster walk and falls in 12 of 20 20-s episodes (0 at 0.73; model card).
+STAND_HEIGHT = 0.73
 MAX_SPEED = 4.0  # m/s: beyond anything in the data
 DEFAULT_SECONDS = 10.0
 

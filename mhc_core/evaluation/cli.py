@@ -138,7 +138,9 @@ def eval_report(results_dir, no_videos, video_seconds):
 @click.option("--checkpoint", type=click.Path(exists=True, dir_okay=False), default=None)
 @click.option("--seed", type=int, default=0)
 @click.option("--out", type=click.Path(dir_okay=False), default="results/eval/stage1.json", show_default=True)
-def eval_stage1(checkpoint, seed, out):
+@click.option("--height", type=click.FloatRange(0.3, 1.2), default=None,
+              help="pelvis height of the joystick commands (default: the builders' STAND_HEIGHT)")
+def eval_stage1(checkpoint, seed, out, height):
     """Issue 4's Stage-1 capability checks (joystick walking, turning, staying up, crouching,
     clips, getting up) with the executor; JSON to OUT."""
     import json
@@ -146,7 +148,7 @@ def eval_stage1(checkpoint, seed, out):
 
     from mhc_core.evaluation.stage1 import stage1_checks
 
-    result = stage1_checks(checkpoint, seed)
+    result = stage1_checks(checkpoint, seed, height=height)
     Path(out).parent.mkdir(parents=True, exist_ok=True)
     Path(out).write_text(json.dumps(result, indent=2))
     click.echo(json.dumps(result["targets"], indent=2))

@@ -22,10 +22,10 @@ ROOT_FOLLOW_CLIPS = ("WalkForward01", "WalkLeft01", "WalkBackward01", "RunForwar
 CLIPS = ("Atk_SlashRight", "Atk_SlashDown", "Atk_SlashLeft", "Taunt_Roar", "Taunt_PoundChest", "Fall_Backward", "Fall_Left")
 
 
-def _velocity_error(ex: MHCExecutor, speeds, seconds=5.0, settle=1.0) -> dict:
+def _velocity_error(ex: MHCExecutor, speeds, seconds=5.0, settle=1.0, height=None) -> dict:
     n = ex.n
     ex.reset_batch(poses=["Idle_Ready"] * n)
-    ds = [joystick(float(v), 0.0, seconds=seconds + 1) for v in speeds]
+    ds = [joystick(float(v), 0.0, height=height, seconds=seconds + 1) for v in speeds]
     ex.execute_batch(ds, settle)
     start = [t.root[-1, :2].copy() for t in ex.trajectories]
     out = ex.execute_batch(ds, seconds - settle)
@@ -57,9 +57,9 @@ def _root_follow(ex: MHCExecutor, names=ROOT_FOLLOW_CLIPS) -> dict:
     return {"cases": rows, "mean_ratio": float(np.mean([r["ratio"] for r in rows]))}
 
 
-def _turn(ex: MHCExecutor, targets) -> dict:
+def _turn(ex: MHCExecutor, targets, height=None) -> dict:
     ex.reset_batch(poses=["Idle_Ready"] * ex.n)
-    ex.execute_batch([joystick(0.0, float(h), seconds=4) for h in targets], 3.0)
+    ex.execute_batch([joystick(0.0, float(h), height=height, seconds=4) for h in targets], 3.0)
     rows = []
     for i, h in enumerate(targets):
         q = np.array(ex.trajectories[i].qpos)
@@ -70,12 +70,13 @@ def _turn(ex: MHCExecutor, targets) -> dict:
     return {"cases": rows, "within_2s": float(np.mean(ok))}
 
 
-def _stay_up(ex: MHCExecutor, seed: int, seconds=20.0, period=2.0) -> dict:
+def _stay_up(ex: MHCExecutor, seed: int, seconds=20.0, period=2.0, height=None) -> dict:
     rng = np.random.default_rng(seed)
     ex.reset_batch(poses=["Idle_Ready"] * ex.n)
     fell = np.zeros(ex.n, bool)
     for _ in range(int(seconds / period)):
-        ds = [joystick(float(rng.uniform(0, 1.5)), float(rng.uniform(-np.pi, np.pi)), seconds=period + 1) for _ in range(ex.n)]
+        ds = [joystick(float(rng.uniform(0, 1.5)), float(rng.uniform(-np.pi, np.pi)), height=height, seconds=period + 1)
+              for _ in range(ex.n)]
         out = ex.execute_batch(ds, period)
         fell |= np.array(["fallen" in o.events or o.state.fallen for o in out])
     return {"episodes": ex.n, "stay_up_rate": float(1 - fell.mean())}
@@ -125,16 +126,21 @@ def _getup(ex: MHCExecutor, seed: int) -> dict:
     return {"episodes": ex.n, "got_up_rate": float(np.mean(up))}
 
 
-def stage1_checks(checkpoint=None, seed: int = 0, n: int = 8, stay_up_episodes: int = 20) -> dict:
+def stage1_checks(checkpoint=None, seed: int = 0, n: int = 8, stay_up_episodes: int = 20,
+                  height: float | None = None) -> dict:
     """`n` get-up trials; `stay_up_episodes` 20 s episodes (the issue's target is over 20: with 8 the
-    rate moved 0.75-1.0 between seeds)."""
+    rate moved 0.75-1.0 between seeds); joystick commands at pelvis `height` (default: STAND_HEIGHT)."""
+    from mhc_core.directives.builders import STAND_HEIGHT
+
+    height = STAND_HEIGHT if height is None else float(height)
     one = MHCExecutor(checkpoint, n=1, seed=seed)
     batch = MHCExecutor(checkpoint, n=n, seed=seed)
     result = {
-        "walk_run": _velocity_error(MHCExecutor(checkpoint, n=4, seed=seed), [0.5, 0.8, 1.2, 1.5]),
+        "joystick_height_m": height,
+        "walk_run": _velocity_error(MHCExecutor(checkpoint, n=4, seed=seed), [0.5, 0.8, 1.2, 1.5], height=height),
         "root_follow": _root_follow(MHCExecutor(checkpoint, n=len(ROOT_FOLLOW_CLIPS), seed=seed)),
-        "turn": _turn(MHCExecutor(checkpoint, n=4, seed=seed), [np.pi / 2, -np.pi / 2, np.pi, 3 * np.pi / 4]),
-        "stay_up_20s": _stay_up(MHCExecutor(checkpoint, n=stay_up_episodes, seed=seed), seed),
+        "turn": _turn(MHCExecutor(checkpoint, n=4, seed=seed), [np.pi / 2, -np.pi / 2, np.pi, 3 * np.pi / 4], height),
+        "stay_up_20s": _stay_up(MHCExecutor(checkpoint, n=stay_up_episodes, seed=seed), seed, height=height),
         "crouch_walk": _crouch(MHCExecutor(checkpoint, n=2, seed=seed)),
         "clips": _clips(one),
         "getup": _getup(batch, seed),

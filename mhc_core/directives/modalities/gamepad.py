@@ -2,7 +2,7 @@
 
 Left stick: velocity direction and speed (up = world +x, left = world +y; full tilt = max_speed).
 Right stick: heading, the same way; centred, the given heading is kept.
-Triggers: crouch, the pelvis from standing (0.89 m) down to CROUCH_HEIGHT fully pressed.
+Triggers: crouch, the pelvis from standing (0.73 m) down to CROUCH_HEIGHT fully pressed.
 Poll it once per control window and execute the returned (short) directive.
 """
 from __future__ import annotations
