@@ -111,16 +111,10 @@ class PlannedAction:
 
 
 def builder_arguments(task: PlanTask) -> list[str]:
-    """The `policy` builder's arguments: `action` when the machine records the choice (see
-    records_action), humanoid names read (HUMANOID_NAMES order), goals."""
-    return (([ACTION_NAME] if records_action(task) else [])
+    """The `policy` builder's arguments: `action` when the machine records the choice (it does
+    when an outcome reads it), humanoid names read (HUMANOID_NAMES order), goals."""
+    return (([ACTION_NAME] if task.outcomes_read_action else [])
             + [n for n in HUMANOID_NAMES if n in task.compiled.state_names] + task.goal_names)
-
-
-def records_action(task: PlanTask) -> bool:
-    """Whether the plan's machine keeps the policy's choice in a variable `action`: when an
-    outcome reads it."""
-    return task.outcomes_read_action
 
 
 def planned_action(policy_file: str | Path, task: PlanTask,
@@ -191,7 +185,7 @@ def plan_machine(task: PlanTask, policy_file: str = "policy.npz",
     """The task's plan as an fsm.model.Machine (validated and run like any FSM file)."""
     prefix = _snapshot_prefix(task)
     snapshot = [n for n in builder_arguments(task) if n in HUMANOID_NAMES]
-    recorded = records_action(task)
+    recorded = task.outcomes_read_action
     args: dict[str, Any] = {ACTION_NAME: ACTION_NAME} if recorded else {}
     args.update({n: prefix + n for n in snapshot})
     args.update({g: g for g in task.goal_names})

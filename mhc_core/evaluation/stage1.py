@@ -14,7 +14,9 @@ from __future__ import annotations
 import numpy as np
 
 from mhc_core import rotations as R
-from mhc_core.directives.builders import clip, joystick
+from mhc_core.directives.builders import STAND_HEIGHT, clip, joystick
+from mhc_core.directives.layout import LAYOUT
+from mhc_core.directives.masks import preset
 from mhc_core.evaluation.metrics import episode_metrics
 from mhc_core.executor import MHCExecutor
 
@@ -40,9 +42,6 @@ def _velocity_error(ex: MHCExecutor, speeds, seconds=5.0, settle=1.0, height=Non
 
 def _root_follow(ex: MHCExecutor, names=ROOT_FOLLOW_CLIPS) -> dict:
     """Each clip masked to the joystick's channels, from its first pose: how far the pelvis goes."""
-    from mhc_core.directives.layout import LAYOUT
-    from mhc_core.directives.masks import preset
-
     full = [clip(name) for name in names]
     ex.reset_batch(poses=[f"{name}@0" for name in names])
     seconds = min(d.duration for d in full) - 0.1
@@ -97,7 +96,6 @@ def _clips(ex: MHCExecutor) -> dict:
         d = clip(name)
         ex.execute_batch([d] * ex.n, d.duration)
         ref = ex.env.values[0, : ex.env.length[0], :]
-        from mhc_core.directives.layout import LAYOUT
         g = ref[:, LAYOUT.slices["global_pos"]].reshape(-1, 17, 3)
         sim = np.array([q for q in ex.trajectories[0].qpos])
         body = _body_positions(ex, sim)
@@ -130,8 +128,6 @@ def stage1_checks(checkpoint=None, seed: int = 0, n: int = 8, stay_up_episodes: 
                   height: float | None = None) -> dict:
     """`n` get-up trials; `stay_up_episodes` 20 s episodes (the issue's target is over 20: with 8 the
     rate moved 0.75-1.0 between seeds); joystick commands at pelvis `height` (default: STAND_HEIGHT)."""
-    from mhc_core.directives.builders import STAND_HEIGHT
-
     height = STAND_HEIGHT if height is None else float(height)
     one = MHCExecutor(checkpoint, n=1, seed=seed)
     batch = MHCExecutor(checkpoint, n=n, seed=seed)

@@ -172,19 +172,21 @@ class MHCEnv:
             if self.fallen_pool is not None and self.rng.random() < self.cfg.fallen_init_prob:
                 qpos[k], qvel[k] = self.fallen_pool.sample(self.rng, start.qpos0[:2])
                 self.grace[i] = self.cfg.getup_grace_steps
-        self.physics.set_state(ids, qpos, qvel)
-        self.fallen_steps[ids] = 0
-        self.prev_actions[ids] = 0
+        self._start_at(ids, qpos, qvel)
         self.episode_return[ids] = 0
-        self.path_xy[ids] = qpos[:, :2]
 
     def place(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray) -> None:
         """Put humanoids in given states (the executor's reset)."""
-        self.physics.set_state(np.asarray(ids), qpos, qvel)
+        self._start_at(np.asarray(ids), qpos, qvel)
+        self.state = self.physics.read()
+
+    def _start_at(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray) -> None:
+        """Humanoids `ids` start over in these states: no fall count, no previous action, the
+        directive's velocity path from where they stand."""
+        self.physics.set_state(ids, qpos, qvel)
         self.fallen_steps[ids] = 0
         self.prev_actions[ids] = 0
         self.path_xy[ids] = np.asarray(qpos)[:, :2]
-        self.state = self.physics.read()
 
     # -- observation -----------------------------------------------------------------------
     def observe(self) -> np.ndarray:
