@@ -1,7 +1,7 @@
 # Curriculum step 5 (warm start from step 4, runs/stage1_joystick/policy.pt at 3.93M samples).
 # Under a walk's root-only directive steps 3 and 4 stood still: WalkForward01 masked to `root`
-# moved the pelvis 0.3 m in 8.8 s where the clip walks 5.7 m (tests/test_env.py
-# test_a_velocity_only_directive_drifts_when_its_path_is_left_behind has the rule). Standing
+# moved the pelvis 0.14 m in 3.9 s where the clip walks 2.5 m (`mhc eval stage1`, root_follow;
+# tests/test_env.py test_a_velocity_only_directive_drifts_when_its_path_is_left_behind has the rule). Standing
 # kept height and facing, 0.55 of a perfect step's tracking reward, and nothing ended the episode.
 # This step ends a velocity-only episode once the pelvis is env.max_path_error (1 m) from the path
 # its velocities integrate to; everything else as step 4.
