@@ -11,17 +11,13 @@ import math
 
 import numpy as np
 
-from mhc_core import rotations as R
 from mhc_core.directives.directive import Directive, DirectiveError, from_features
+from mhc_core.directives.joystick_episodes import STAND_HEIGHT, write_commands
 from mhc_core.directives.layout import LAYOUT
 from mhc_core.directives.masks import preset
 from mhc_core.motion.library import LIBRARY_FPS, MotionLibrary, load_library
 from mhc_core.skeleton import LOWER_BODY, UPPER_BODY
 
-# m: the data's median pelvis height over its walks, runs, turns and idles (0.726; 0.719 over all
-# 87 clips). It was 0.89, above every walk the controller learnt from: there the shipped
-# checkpoint leans into a faster walk and falls in 12 of 20 20-s episodes (0 at 0.73; model card).
-STAND_HEIGHT = 0.73
 MAX_SPEED = 4.0  # m/s: beyond anything in the data
 DEFAULT_SECONDS = 10.0
 
@@ -66,11 +62,7 @@ def joystick(velocity: float = 0.0, heading: float = 0.0, height: float | None =
     direction = heading if direction is None else _finite("direction", direction)
     height = STAND_HEIGHT if height is None else _finite("height", height, 0.3, 1.2)
     n = int(round(_finite("seconds", seconds, 0.1, 600.0) * LIBRARY_FPS))
-    v = np.zeros((n, LAYOUT.size), np.float32)
-    sl = LAYOUT.slices
-    v[:, sl["root_z"]] = height
-    v[:, sl["root_rot"]] = R.quat_to_6d(R.yaw_quat(np.full(n, heading)))
-    v[:, sl["root_linvel"]] = [velocity * math.cos(direction), velocity * math.sin(direction), 0.0]
+    v = write_commands(np.zeros((n, LAYOUT.size), np.float32), np.tile([velocity, direction, heading, height], (n, 1)))
     label = f"joystick(v={velocity:.2f}, heading={heading:.2f}, height={height:.2f})"
     return Directive(v, preset("root"), LIBRARY_FPS, label)
 

@@ -8,6 +8,7 @@ import numpy as np
 
 from mhc_core import rotations as R
 from mhc_core.directives.layout import LAYOUT
+from mhc_core.skeleton import N_BODIES
 from mhc_core.motion.features import MotionFeatures
 
 
@@ -112,27 +113,34 @@ def values_from_features(f: MotionFeatures) -> np.ndarray:
     return out
 
 
-_WORLD_VECTORS = ("root_linvel", "root_angvel")
+def _xy_columns() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Column indices of the world-frame (x, y) pairs in a directive step: points (the root's and
+    every body's position), which turn about a pivot and move, and vectors (root velocities, the
+    two columns of the 6D orientation), which only turn."""
+    sl = LAYOUT.slices
+    points = [sl["root_xy"].start] + [sl["global_pos"].start + 3 * b for b in range(N_BODIES)]
+    vectors = [sl["root_linvel"].start, sl["root_angvel"].start, sl["root_rot"].start, sl["root_rot"].start + 3]
+    p, v = np.array(points), np.array(vectors)
+    return p, p + 1, v, v + 1
+
+
+_PX, _PY, _VX, _VY = _xy_columns()
 
 
 def transform_values(values: np.ndarray, yaw: float, pivot_xy, translation_xy) -> np.ndarray:
     """Rotate world-frame directive values about the vertical through pivot, then translate.
-    Local channels (joint rotations, hinge angles, q^l) are invariant and left untouched."""
-    c, s = np.cos(yaw), np.sin(yaw)
-    rot2 = np.array([[c, -s], [s, c]], dtype=np.float32)
+    Local channels (joint rotations, hinge angles, q^l) are invariant and left untouched.
+    Written as column gathers: a reset transforms a whole 300-step episode (0.3 ms as matrix
+    products over reshaped slices, a third of a reset's cost)."""
+    c, s = np.float32(np.cos(yaw)), np.float32(np.sin(yaw))
     out = values.copy()
-    T = len(values)
-    sl = LAYOUT.slices
-    piv = np.asarray(pivot_xy, np.float32)
-    tr = np.asarray(translation_xy, np.float32)
-    out[:, sl["root_xy"]] = (values[:, sl["root_xy"]] - piv) @ rot2.T + piv + tr
-    for name in _WORLD_VECTORS:
-        out[:, sl[name]][:, :2] = values[:, sl[name]][:, :2] @ rot2.T
-    r6 = values[:, sl["root_rot"]].reshape(T, 2, 3)
-    out[:, sl["root_rot"]] = np.concatenate([r6[..., :2] @ rot2.T, r6[..., 2:]], -1).reshape(T, 6)
-    g = values[:, sl["global_pos"]].reshape(T, -1, 3)
-    g_xy = (g[..., :2] - piv) @ rot2.T + piv + tr
-    out[:, sl["global_pos"]] = np.concatenate([g_xy, g[..., 2:]], -1).reshape(T, -1)
+    px, py = np.float32(pivot_xy[0]), np.float32(pivot_xy[1])
+    x, y = values[:, _PX] - px, values[:, _PY] - py
+    out[:, _PX] = c * x - s * y + (px + np.float32(translation_xy[0]))
+    out[:, _PY] = s * x + c * y + (py + np.float32(translation_xy[1]))
+    x, y = values[:, _VX], values[:, _VY]
+    out[:, _VX] = c * x - s * y
+    out[:, _VY] = s * x + c * y
     return out
 
 

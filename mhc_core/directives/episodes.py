@@ -9,6 +9,8 @@ import numpy as np
 
 from mhc_core.directives.directive import (Directive, concatenate, from_features, transform_qpos, transform_qvel,
                                            transform_values)
+from mhc_core import rotations as R
+from mhc_core.directives.joystick_episodes import STAND_HEIGHT, JoystickEpisodes, command_sequence, write_commands
 from mhc_core.directives.masks import TRAINING_PRESETS, drop_joints, preset
 from mhc_core.directives.layout import LAYOUT
 from mhc_core.motion.library import MotionLibrary, UnknownClipError
@@ -23,6 +25,8 @@ class EpisodeConfig:
     mask_presets: tuple[str, ...] = TRAINING_PRESETS
     joint_mask_prob: float = 0.5
     joint_mask_max_fraction: float = 0.75
+    joystick: JoystickEpisodes = JoystickEpisodes()  # synthetic joystick root commands (off by default)
+    stand_height: float = STAND_HEIGHT  # m, a joystick episode's pelvis height when not crouched
 
 
 class ClipDirectives:
@@ -87,8 +91,10 @@ def sample_segments(source: ClipDirectives, rng: np.random.Generator, cfg: Episo
     return segments
 
 
-def sample_mask(rng: np.random.Generator, cfg: EpisodeConfig) -> tuple[np.ndarray, str]:
-    name = cfg.mask_presets[int(rng.integers(len(cfg.mask_presets)))]
+def sample_mask(rng: np.random.Generator, cfg: EpisodeConfig, presets: tuple[str, ...] | None = None
+                ) -> tuple[np.ndarray, str]:
+    presets = cfg.mask_presets if presets is None else presets
+    name = presets[int(rng.integers(len(presets)))]
     mask = preset(name)
     if cfg.joint_mask_prob > 0 and rng.random() < cfg.joint_mask_prob:
         mask = drop_joints(mask, rng.uniform(0.0, cfg.joint_mask_max_fraction), rng)
@@ -141,10 +147,19 @@ class DirectiveBank:
         validated when made), and transforming all frames' qpos cost ~1 ms per reset."""
         d = self.items[int(rng.integers(len(self.items)))]
         yaw = rng.uniform(-np.pi, np.pi) if episode_cfg.random_yaw else 0.0
-        mask, label = sample_mask(rng, episode_cfg)
+        values = d.values
+        js = episode_cfg.joystick
+        if js.prob > 0 and rng.random() < js.prob:
+            start_heading = float(R.heading(R.from_wxyz(d.qpos[0, 3:7])))
+            commands = command_sequence(rng, js, len(values), d.fps, start_heading, episode_cfg.stand_height)
+            values = write_commands(values, commands)
+            mask, label = sample_mask(rng, episode_cfg, js.masks)
+            label = "joystick:" + label
+        else:
+            mask, label = sample_mask(rng, episode_cfg)
         pivot = d.values[0, LAYOUT.slices["root_xy"]].astype(np.float64)
         mask = d.mask & mask
-        values = np.where(mask, transform_values(d.values, yaw, pivot, np.zeros(2)), np.float32(0))
+        values = np.where(mask, transform_values(values, yaw, pivot, np.zeros(2)), np.float32(0))
         return EpisodeStart(values, mask, label, transform_qpos(d.qpos[:1], yaw, pivot, np.zeros(2))[0],
                             transform_qvel(d.qvel[:1], yaw)[0])
 
