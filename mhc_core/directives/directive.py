@@ -127,13 +127,17 @@ def _xy_columns() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
 _PX, _PY, _VX, _VY = _xy_columns()
 
 
-def transform_values(values: np.ndarray, yaw: float, pivot_xy, translation_xy) -> np.ndarray:
+def transform_values(values: np.ndarray, yaw: float, pivot_xy, translation_xy, out: np.ndarray | None = None
+                     ) -> np.ndarray:
     """Rotate world-frame directive values about the vertical through pivot, then translate.
     Local channels (joint rotations, hinge angles, q^l) are invariant and left untouched.
     Written as column gathers: a reset transforms a whole 300-step episode (0.3 ms as matrix
-    products over reshaped slices, a third of a reset's cost)."""
+    products over reshaped slices, a third of a reset's cost). `out` may be `values` itself."""
     c, s = np.float32(np.cos(yaw)), np.float32(np.sin(yaw))
-    out = values.copy()
+    if out is None:
+        out = values.copy()
+    elif out is not values:
+        np.copyto(out, values)
     px, py = np.float32(pivot_xy[0]), np.float32(pivot_xy[1])
     x, y = values[:, _PX] - px, values[:, _PY] - py
     out[:, _PX] = c * x - s * y + (px + np.float32(translation_xy[0]))
@@ -156,10 +160,14 @@ def transform_qpos(qpos: np.ndarray, yaw: float, pivot_xy, translation_xy) -> np
     """The same in-plane transform for MuJoCo qpos rows (root position and wxyz orientation)."""
     out = qpos.copy()
     c, s = np.cos(yaw), np.sin(yaw)
-    rot2 = np.array([[c, -s], [s, c]])
-    out[:, :2] = (qpos[:, :2] - pivot_xy) @ rot2.T + np.asarray(pivot_xy) + np.asarray(translation_xy)
-    q = R.from_wxyz(qpos[:, 3:7])
-    out[:, 3:7] = R.to_wxyz(R.quat_mul(R.yaw_quat(np.full(len(q), yaw)), q))
+    px, py = pivot_xy[0], pivot_xy[1]
+    x, y = qpos[:, 0] - px, qpos[:, 1] - py
+    out[:, 0] = c * x - s * y + px + translation_xy[0]
+    out[:, 1] = s * x + c * y + py + translation_xy[1]
+    # the yaw quaternion (cos(yaw/2), 0, 0, sin(yaw/2)) times each orientation, written out
+    ch, sh = np.cos(0.5 * yaw), np.sin(0.5 * yaw)
+    w, qx, qy, qz = qpos[:, 3], qpos[:, 4], qpos[:, 5], qpos[:, 6]
+    out[:, 3], out[:, 4], out[:, 5], out[:, 6] = ch * w - sh * qz, ch * qx - sh * qy, ch * qy + sh * qx, ch * qz + sh * w
     return out
 
 

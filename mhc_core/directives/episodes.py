@@ -139,27 +139,29 @@ class DirectiveBank:
         self.seeds = list(seeds)
         self.items = [self.items[i] if i not in changed else self._make(s) for i, s in enumerate(seeds)]
 
-    def draw(self, rng: np.random.Generator, episode_cfg: EpisodeConfig) -> EpisodeStart:
-        """An entry at a fresh random yaw (about its own first root position) with a fresh mask.
+    def draw(self, rng: np.random.Generator, episode_cfg: EpisodeConfig, out: np.ndarray | None = None) -> EpisodeStart:
+        """An entry at a fresh random yaw (about its own first root position) with a fresh mask,
+        its values written into `out` (L, D) when given (a reset writes the env's buffer directly).
 
         What place(d, yaw, d's start).with_mask(mask) gives, without building Directive objects:
         a reset needs only the masked values and the first frame's pose (the bank's entries were
         validated when made), and transforming all frames' qpos cost ~1 ms per reset."""
         d = self.items[int(rng.integers(len(self.items)))]
         yaw = rng.uniform(-np.pi, np.pi) if episode_cfg.random_yaw else 0.0
-        values = d.values
+        values = np.empty_like(d.values) if out is None else out
+        np.copyto(values, d.values)
         js = episode_cfg.joystick
         if js.prob > 0 and rng.random() < js.prob:
             start_heading = float(R.heading(R.from_wxyz(d.qpos[0, 3:7])))
-            commands = command_sequence(rng, js, len(values), d.fps, start_heading, episode_cfg.stand_height)
-            values = write_commands(values, commands)
+            write_commands(values, command_sequence(rng, js, len(values), d.fps, start_heading, episode_cfg.stand_height))
             mask, label = sample_mask(rng, episode_cfg, js.masks)
             label = "joystick:" + label
         else:
             mask, label = sample_mask(rng, episode_cfg)
         pivot = d.values[0, LAYOUT.slices["root_xy"]].astype(np.float64)
         mask = d.mask & mask
-        values = np.where(mask, transform_values(values, yaw, pivot, np.zeros(2)), np.float32(0))
+        transform_values(values, yaw, pivot, np.zeros(2), out=values)
+        np.multiply(values, mask, out=values)  # zero where masked, as a Directive's are
         return EpisodeStart(values, mask, label, transform_qpos(d.qpos[:1], yaw, pivot, np.zeros(2))[0],
                             transform_qvel(d.qvel[:1], yaw)[0])
 

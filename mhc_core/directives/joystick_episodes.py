@@ -68,14 +68,12 @@ def command_sequence(rng: np.random.Generator, cfg: JoystickEpisodes, n_steps: i
 
 
 def write_commands(values: np.ndarray, commands: np.ndarray) -> np.ndarray:
-    """A copy of directive values (L, D) whose root channels are the commands' (as builders.joystick
-    writes them: height, yaw-only orientation, planar velocity, zero angular velocity)."""
+    """Write the commands into the root channels of directive values (L, D), in place, as
+    builders.joystick does: height, yaw-only orientation, planar velocity, zero angular velocity."""
     sl = LAYOUT.slices
-    v = values.copy()
     speed, direction, heading, height = commands.T
-    v[:, sl["root_z"]] = height[:, None]
-    v[:, sl["root_rot"]] = R.quat_to_6d(R.yaw_quat(heading))
-    v[:, sl["root_linvel"]] = np.stack([speed * np.cos(direction), speed * np.sin(direction), np.zeros_like(speed)], -1)
-    v[:, sl["root_angvel"]] = 0.0
-    return v
-
+    values[:, sl["root_z"]] = height[:, None]
+    values[:, sl["root_rot"]] = R.quat_to_6d(R.yaw_quat(heading))
+    values[:, sl["root_linvel"]] = np.stack([speed * np.cos(direction), speed * np.sin(direction), np.zeros_like(speed)], -1)
+    values[:, sl["root_angvel"]] = 0.0
+    return values

@@ -41,12 +41,9 @@ def bench_env(cfg: EnvConfig = EnvConfig(), steps: int = 200, seed: int = 0, net
     model = ActorCritic(cfg.obs_size, nu, net)
     state = {"obs": env.reset()}
 
-    def policy_step():
-        with torch.no_grad():
-            obs = torch.from_numpy(state["obs"])
-            dist = model.distribution(obs)
-            model.value(obs)
-            state["obs"] = env.step(dist.sample().numpy()).obs
+    def policy_step():  # what a training rollout does per step (its critic runs once per rollout, batched)
+        action, _ = model.act(torch.from_numpy(state["obs"]))
+        state["obs"] = env.step(action.numpy()).obs
 
     policy, policy_main = _rate(policy_step, n, steps)
     env.close()

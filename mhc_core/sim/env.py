@@ -37,7 +37,10 @@ class EnvConfig:
     rewards: RewardConfig = RewardConfig()
     window: tuple[int, ...] = (1, 2, 4, 8, 15)  # future directive steps the policy sees
     bank_size: int = 512  # pre-sampled unmasked episode directives
-    bank_refresh: float = 1 / 16  # chance that a reset also renews one bank entry
+    # Chance that a reset also renews one bank entry (~7 ms of forward kinematics each: at 1/16 this
+    # was 40% of a reset under random actions). At 1/64 a 512-entry bank is renewed every ~30k resets,
+    # about 15 minutes of training.
+    bank_refresh: float = 1 / 64
     fallen_init_prob: float = 0.1
     getup_grace_steps: int = 90  # after a fallen start, falls do not terminate for this long
     max_fallen_steps: int = 10  # consecutive fallen steps before termination
@@ -148,7 +151,11 @@ class MHCEnv:
     def _write_directive(self, i: int, values: np.ndarray, mask: np.ndarray, label: str) -> None:
         L = min(len(values), self.max_len)
         self.values[i, :L] = values[:L]  # zero where masked (a Directive's are): observe() relies on it
-        self.values[i, L:] = values[L - 1]  # hold the last step: the window looks past the end
+        self._directive_written(i, L, mask, label)
+
+    def _directive_written(self, i: int, L: int, mask: np.ndarray, label: str) -> None:
+        """Humanoid i's first L directive rows are in place: hold the last, start at step 0."""
+        self.values[i, L:] = self.values[i, L - 1]  # hold the last step: the window looks past the end
         self.mask[i] = mask
         self.length[i] = L
         self.t[i] = 0
@@ -165,8 +172,8 @@ class MHCEnv:
         qvel = np.zeros((len(ids), self.model.nv))
         self.bank.refresh(int(self.rng.binomial(len(ids), self.cfg.bank_refresh)))
         for k, i in enumerate(ids):
-            start = self.bank.draw(self.rng, self.cfg.episode)
-            self._write_directive(i, start.values, start.mask, start.label)
+            start = self.bank.draw(self.rng, self.cfg.episode, out=self.values[i, :self.max_len])
+            self._directive_written(i, self.max_len, start.mask, start.label)
             qpos[k], qvel[k] = start.qpos0, start.qvel0
             self.grace[i] = 0
             if self.fallen_pool is not None and self.rng.random() < self.cfg.fallen_init_prob:

@@ -91,3 +91,10 @@ class ActorCritic(nn.Module):
 
     def distribution(self, obs: torch.Tensor) -> torch.distributions.Normal:
         return torch.distributions.Normal(self.act_mean(obs), self.log_std.exp())
+
+    @torch.no_grad()
+    def act(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """A rollout step's inference: sampled actions and their log-probabilities (the actor only)."""
+        dist = self.distribution(obs)
+        action = dist.sample()
+        return action, dist.log_prob(action).sum(-1)

@@ -121,24 +121,20 @@ class Trainer:
         cfg, env, model = self.cfg, self.env, self.model
         ep_len, falls, episodes, track, style = [], 0, 0, [], []
         obs = torch.from_numpy(self.obs)
-        for _ in range(cfg.ppo.steps_per_env):
-            with torch.no_grad():
-                dist = model.distribution(obs)
-                action = dist.sample()
-                logp = dist.log_prob(action).sum(-1)
-                value = model.value(obs)
+        bootstrap = []  # (step, humanoids, final observations) of directives that ended
+        for t in range(cfg.ppo.steps_per_env):
+            action, logp = model.act(obs)
             out = env.step(action.numpy())
             reward = torch.from_numpy(out.reward)
             if self.style.enabled:  # r = w_track r_track - energy (the env's) + w_style r_style
                 r_style = self.style.step(env.state, out.terminated | out.truncated, out.info.get("pre_reset_state"))
                 reward = reward + env.cfg.rewards.w_style * torch.from_numpy(r_style)
                 style.append(r_style.mean())
-            if out.truncated.any():  # the directive ended, not the task: bootstrap its value
-                with torch.no_grad():
-                    final_v = model.value(torch.from_numpy(out.final_obs[out.truncated]))
-                reward[torch.from_numpy(out.truncated)] += cfg.ppo.gamma * final_v
+            if out.truncated.any():  # the directive ended, not the task: bootstrap its value (below)
+                ids = torch.from_numpy(np.flatnonzero(out.truncated))
+                bootstrap.append((t, ids, torch.from_numpy(out.final_obs[out.truncated])))
             done = torch.from_numpy(out.terminated | out.truncated).float()
-            self.storage.add(obs, action, logp, value, reward, done)
+            self.storage.add(obs, action, logp, reward, done)
             obs = torch.from_numpy(out.obs)
             track.append(out.info["track"].mean())
             if "episode_length" in out.info:
@@ -147,6 +143,13 @@ class Trainer:
                 episodes += len(out.info["episode_length"])
         self.obs = obs.numpy()
         with torch.no_grad():
+            self.storage.set_values(model.value)
+            if bootstrap:
+                final_v = model.value(torch.cat([f for _, _, f in bootstrap]))
+                k = 0
+                for t, ids, f in bootstrap:
+                    self.storage.rewards[t, ids] += cfg.ppo.gamma * final_v[k:k + len(ids)]
+                    k += len(ids)
             last_v = model.value(obs)
         model.norm.update(self.storage.obs.reshape(-1, self.storage.obs.shape[-1]))
         self.storage.compute_gae(last_v, cfg.ppo.gamma, cfg.ppo.lam)

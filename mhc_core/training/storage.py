@@ -17,11 +17,19 @@ class RolloutStorage:
         self.returns = torch.zeros(steps, n_envs)
         self.t = 0
 
-    def add(self, obs, actions, log_probs, values, rewards, dones) -> None:
+    def add(self, obs, actions, log_probs, rewards, dones) -> None:
+        """One step; the values come afterwards for the whole rollout (set_values)."""
         t = self.t
         self.obs[t], self.actions[t], self.log_probs[t] = obs, actions, log_probs
-        self.values[t], self.rewards[t], self.dones[t] = values, rewards, dones
+        self.rewards[t], self.dones[t] = rewards, dones
         self.t += 1
+
+    @torch.no_grad()
+    def set_values(self, value_fn, chunk: int = 8192) -> None:
+        """The critic's values of every stored observation, in large batches: the rollout's
+        per-step inference is the actor's alone (the critic there cost as much again)."""
+        flat = self.obs.reshape(-1, self.obs.shape[-1])
+        self.values.copy_(torch.cat([value_fn(flat[i:i + chunk]) for i in range(0, len(flat), chunk)]).reshape(self.values.shape))
 
     def compute_gae(self, last_values: torch.Tensor, gamma: float, lam: float) -> None:
         gae = torch.zeros(self.n)
