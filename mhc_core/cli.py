@@ -205,8 +205,9 @@ def bench():
 @click.option("--n-envs", type=int, default=128)
 @click.option("--substeps", type=int, default=None, help="default: the physics configuration's")
 @click.option("--steps", type=int, default=200)
+@click.option("--repeats", type=int, default=3, help="(a), (b), (c) measured in turn this often; medians reported")
 @click.option("--json", "as_json", is_flag=True)
-def bench_env_cmd(n_envs, substeps, steps, as_json):
+def bench_env_cmd(n_envs, substeps, steps, repeats, as_json):
     """Physics alone vs the full env step vs env + policy inference, in control steps/s."""
     import dataclasses
 
@@ -216,7 +217,7 @@ def bench_env_cmd(n_envs, substeps, steps, as_json):
     cfg = EnvConfig(n_envs=n_envs)
     if substeps:
         cfg = dataclasses.replace(cfg, physics=dataclasses.replace(cfg.physics, substeps=substeps))
-    r = bench_env(cfg, steps=steps)
+    r = bench_env(cfg, steps=steps, repeats=repeats)
     _emit(r, as_json, [f"{k}: {v}" for k, v in r.items()])
 
 

@@ -208,3 +208,15 @@ def test_reward_api_matches_reference_on_a_fresh_state(lib):
     _close(r, r_ref, "reward")
     assert list(terms) == list(terms_ref)
     env.close()
+
+
+def test_the_env_benchmark_reports_every_figure_the_issue_names():
+    from mhc_core.sim.bench import bench_env
+    from mhc_core.sim.env import EnvConfig
+
+    r = bench_env(EnvConfig(n_envs=4, bank_size=4), steps=3, repeats=2)
+    for key in ("physics_steps_per_s", "env_steps_per_s", "policy_steps_per_s", "env_over_physics",
+                "policy_over_physics", "n_envs", "substeps"):
+        assert key in r
+    assert r["n_envs"] == 4 and r["repeats"] == 2 and r["substeps"] >= 1
+    assert r["physics_steps_per_s"] > 0 and 0 < r["env_over_physics"] and 0 < r["policy_over_physics"]

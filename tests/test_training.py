@@ -121,3 +121,30 @@ def test_a_changed_log_std_wins_over_the_warm_start(tmp_path):
     cfg = dataclasses.replace(cfg, network=dataclasses.replace(cfg.network, log_std=-2.9),
                               run=dataclasses.replace(cfg.run, init_from=str(tmp_path / "first" / "policy.pt")))
     assert torch.allclose(Trainer(cfg, tmp_path / "second").model.log_std, torch.tensor(-2.9))
+
+
+def test_inference_without_autograd_gives_the_training_paths_numbers_after_every_update():
+    """Rollouts (no autograd) use bf16 weight copies cast once per update; PPO ratios need them to
+    equal autocast's numbers on the update path exactly, also after the weights change."""
+    from mhc_core.training.networks import ActorCritic, NetworkConfig
+
+    torch.manual_seed(0)
+    model = ActorCritic(300, 5, NetworkConfig(encoder=(32,), embedding=8, actor=(32, 16), critic=(32, 16)))
+    for p in model.parameters():
+        p.data.normal_(0, 0.1)
+    obs = torch.randn(16, 300)
+    opt = torch.optim.Adam(model.parameters(), lr=1e-2)
+    before = None
+    for _ in range(3):
+        train_path = model.act_mean(obs).detach()
+        with torch.no_grad():
+            rollout_path = model.act_mean(obs)
+            value_rollout = model.value(obs)
+        value_train = model.value(obs).detach()
+        assert torch.equal(train_path, rollout_path) and torch.equal(value_train, value_rollout)
+        if before is not None:
+            assert not torch.equal(train_path, before)  # the update changed the weights, and the copies followed
+        before = train_path
+        opt.zero_grad()
+        (model.act_mean(obs).pow(2).mean() + model.value(obs).pow(2).mean()).backward()
+        opt.step()

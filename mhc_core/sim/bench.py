@@ -27,28 +27,44 @@ def _rate(fn, n_envs: int, steps: int) -> tuple[float, float]:
 
 
 def bench_env(cfg: EnvConfig = EnvConfig(), steps: int = 200, seed: int = 0, net: NetworkConfig = NetworkConfig(),
-              torch_threads: int = 1) -> dict:
+              torch_threads: int = 1, repeats: int = 3) -> dict:
+    """(a), (b), (c) measured `repeats` times in turn, each figure the median: on a machine whose
+    physics rate alone moved 13.4k-15.5k steps/s between runs, interleaving keeps the ratios
+    comparing like with like."""
     torch.set_num_threads(torch_threads)
     env = MHCEnv(dataclasses.replace(cfg, seed=seed))
     rng = np.random.default_rng(seed)
-    env.reset()
+    model = ActorCritic(cfg.obs_size, env.model.nu, net)
     n, nu = env.n, env.model.nu
-    hold = env.physics.qpos[:, 7:].copy()
-    physics, physics_main = _rate(lambda: env.physics.step(hold), n, steps)
-    env.reset()
-    # Small random actions: a policy's, not a flailing humanoid's (which resets every step).
-    full, full_main = _rate(lambda: env.step(rng.normal(0, 0.1, (n, nu)).astype(np.float32)), n, steps)
-    model = ActorCritic(cfg.obs_size, nu, net)
-    state = {"obs": env.reset()}
+    state = {}
+
+    def physics_step():
+        env.physics.step(state["hold"])
+
+    def env_step():
+        # Small random actions: a policy's, not a flailing humanoid's (which resets every step).
+        env.step(rng.normal(0, 0.1, (n, nu)).astype(np.float32))
 
     def policy_step():  # what a training rollout does per step (its critic runs once per rollout, batched)
         action, _ = model.act(torch.from_numpy(state["obs"]))
         state["obs"] = env.step(action.numpy()).obs
 
-    policy, policy_main = _rate(policy_step, n, steps)
+    runs = []
+    for _ in range(max(1, repeats)):
+        env.reset()
+        state["hold"] = env.physics.qpos[:, 7:].copy()
+        row = {"physics": _rate(physics_step, n, steps)}
+        env.reset()
+        row["env"] = _rate(env_step, n, steps)
+        state["obs"] = env.reset()
+        row["policy"] = _rate(policy_step, n, steps)
+        runs.append(row)
     env.close()
-    return {"n_envs": n, "substeps": cfg.physics.substeps, "physics_steps_per_s": round(physics),
-            "env_steps_per_s": round(full), "policy_steps_per_s": round(policy),
-            "env_over_physics": round(full / physics, 3), "policy_over_physics": round(policy / physics, 3),
-            "physics_main_us": round(physics_main, 2), "env_main_us": round(full_main, 2),
-            "policy_main_us": round(policy_main, 2)}
+    med = lambda f: float(np.median([f(r) for r in runs]))  # noqa: E731
+    return {"n_envs": n, "substeps": cfg.physics.substeps, "repeats": len(runs),
+            "physics_steps_per_s": round(med(lambda r: r["physics"][0])),
+            "env_steps_per_s": round(med(lambda r: r["env"][0])), "policy_steps_per_s": round(med(lambda r: r["policy"][0])),
+            "env_over_physics": round(med(lambda r: r["env"][0] / r["physics"][0]), 3),
+            "policy_over_physics": round(med(lambda r: r["policy"][0] / r["physics"][0]), 3),
+            "physics_main_us": round(med(lambda r: r["physics"][1]), 2), "env_main_us": round(med(lambda r: r["env"][1]), 2),
+            "policy_main_us": round(med(lambda r: r["policy"][1]), 2)}

@@ -3,6 +3,7 @@ joined with proprioception; actor and critic MLPs. Hidden layers may run in bf16
 units); output layers stay fp32, and rollout and update use the same path so PPO ratios agree."""
 from __future__ import annotations
 
+import copy
 from contextlib import nullcontext
 from dataclasses import dataclass
 
@@ -64,11 +65,31 @@ class Tower(nn.Module):
         self.bf16 = cfg.bf16
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
+        if self.bf16 and not torch.is_grad_enabled():
+            return self._infer_bf16(obs)
         ctx = torch.autocast("cpu", dtype=torch.bfloat16) if self.bf16 else nullcontext()
         with ctx:
             z = self.encoder(obs[:, PROPRIO_SIZE:])
             h = self.body(torch.cat([obs[:, :PROPRIO_SIZE], z.to(obs.dtype)], dim=1))
         return self.head(h.float())
+
+    def _infer_bf16(self, obs: torch.Tensor) -> torch.Tensor:
+        """forward's numbers (the same bf16 casts), with the hidden layers' weights cast once per
+        update instead of by autocast at every call (a fifth of a 128-humanoid actor step)."""
+        encoder, body = self._bf16_copies()
+        bf = torch.bfloat16
+        z = encoder(obs[:, PROPRIO_SIZE:].to(bf))
+        h = body(torch.cat([obs[:, :PROPRIO_SIZE].to(bf), z], dim=1))
+        return self.head(h.float())
+
+    def _bf16_copies(self) -> tuple[nn.Module, nn.Module]:
+        # A parameter's _version moves with every in-place change (optimiser step, load_state_dict).
+        version = tuple(p._version for p in (*self.encoder.parameters(), *self.body.parameters()))
+        cached = self.__dict__.get("_bf16_cache")
+        if cached is None or cached[0] != version:
+            cached = (version, copy.deepcopy(self.encoder).to(torch.bfloat16), copy.deepcopy(self.body).to(torch.bfloat16))
+            self.__dict__["_bf16_cache"] = cached  # not a submodule: never saved
+        return cached[1], cached[2]
 
 
 class ActorCritic(nn.Module):
