@@ -36,7 +36,7 @@ def plot_paths(records: Sequence[EpisodeRecord], path: Path,
         axes.plot(xy[:, 0], xy[:, 1], color=colour, alpha=0.8, linewidth=1.5)
         axes.plot(*xy[0], marker="o", color="black", markersize=4)
         _mark_transitions(axes, record, xy, label_transitions)
-    _mark_parameters(axes, records[0] if records else None)
+    _mark_parameters(axes, records)
     title = records[0].machine if records else ""
     if len(records) == 1:
         outcome = "success" if records[0].success else f"failure ({records[0].reason})"
@@ -69,10 +69,24 @@ def _mark_transitions(axes, record: EpisodeRecord, xy: np.ndarray, labelled: boo
                           textcoords="offset points", verticalalignment="bottom")
 
 
-def _mark_parameters(axes, record: EpisodeRecord | None) -> None:
-    for name, value in (record.parameters if record else {}).items():
-        if isinstance(value, list) and len(value) in (2, 3):
-            axes.plot(value[0], value[1], marker="*", color="gold", markeredgecolor="black",
-                      markersize=14)
-            axes.annotate(name, (value[0], value[1]), fontsize=8, xytext=(6, -10),
-                          textcoords="offset points")
+def _mark_parameters(axes, records: Sequence[EpisodeRecord]) -> None:
+    """Each episode's goal-like parameters (episodes with random goals have one each), and a dotted
+    line from where the episode ended to each of its own."""
+    marked: set[tuple[str, float, float]] = set()
+    named: set[str] = set()
+    for record in records:
+        path = np.asarray(record.trajectory.position, float).reshape(-1, 3)
+        end = path[-1, :2] if len(records) > 1 and len(path) else None
+        for name, value in record.parameters.items():
+            if not (isinstance(value, list) and len(value) in (2, 3)):
+                continue
+            x, y = float(value[0]), float(value[1])
+            if end is not None:
+                axes.plot([end[0], x], [end[1], y], linestyle=":", color="grey", linewidth=0.8)
+            if (name, x, y) in marked:
+                continue
+            marked.add((name, x, y))
+            axes.plot(x, y, marker="*", color="gold", markeredgecolor="black", markersize=14 if len(records) == 1 else 10)
+            if name not in named:
+                named.add(name)
+                axes.annotate(name, (x, y), fontsize=8, xytext=(6, -10), textcoords="offset points")

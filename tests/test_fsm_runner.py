@@ -380,3 +380,18 @@ def test_cli_random_goals_are_seeded_and_in_range(tmp_path, monkeypatch):
                       for i in range(3)])
     assert goals[0] == goals[1] and len({tuple(g) for g in goals[0]}) == 3
     assert all(5 <= (g[0] ** 2 + g[1] ** 2) ** 0.5 <= 10 for g in goals[0])
+
+
+def test_the_batch_plot_marks_every_episodes_own_goal():
+    from matplotlib.figure import Figure
+
+    from fsm.plot import _mark_parameters
+
+    records = [run(GO_TO.replace("goal: [3.0, 4.0]", f"goal: [{x}, 1.0]"), seed=i) for i, x in enumerate((2.0, -3.0, 2.0))]
+    assert len({tuple(r.parameters["goal"]) for r in records}) == 2
+    axes = Figure().add_subplot()
+    _mark_parameters(axes, records)
+    stars = {(line.get_xdata()[0], line.get_ydata()[0]) for line in axes.lines if line.get_marker() == "*"}
+    assert stars == {(2.0, 1.0), (-3.0, 1.0)}  # one star per distinct goal
+    misses = [line for line in axes.lines if line.get_linestyle() == ":"]
+    assert len(misses) == 3  # each episode's end joined to its own goal
