@@ -1,4 +1,4 @@
-# Curriculum step 6 (warm start from step 5, runs/stage1_path/policy.pt at 15.1M samples).
+# Curriculum step 6 (warm start from step 5 continued to 15.2M samples, runs/stage1_path/policy.pt).
 # Steps 3-5 learnt the joystick only from the clips' own root motion, whose velocity and height
 # oscillate with every stride and whose heading follows the walk; driven by constant joystick
 # commands, step 5 moved at 0.4-0.6 of the commanded speed, and under combine(slash, joystick)
@@ -29,4 +29,4 @@ env:
 network: {log_std: -2.9}
 ppo: {steps_per_env: 32, epochs: 5, minibatch: 1024, lr: 0.0002, desired_kl: 0.01}
 run: {name: stage1_command, max_wall_s: 9000, save_every: 10, eval_every: 10, eval_clips: 16, eval_steps: 150,
-      torch_threads: 2, init_from: runs/stage1_path/policy.pt}  # step 5 at 15.1M samples
+      torch_threads: 2, init_from: runs/stage1_path/policy.pt}  # step 5 at 15.2M samples
