@@ -7,9 +7,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mhc_core import rotations as R
 from mhc_core.directives.directive import (Directive, concatenate, from_features, transform_qpos, transform_qvel,
                                            transform_values)
-from mhc_core import rotations as R
 from mhc_core.directives.joystick_episodes import STAND_HEIGHT, JoystickEpisodes, command_sequence, write_commands
 from mhc_core.directives.masks import TRAINING_PRESETS, drop_joints, preset
 from mhc_core.directives.layout import LAYOUT
