@@ -30,7 +30,8 @@ def bench_env(cfg: EnvConfig = EnvConfig(), steps: int = 200, seed: int = 0, net
               torch_threads: int = 1, repeats: int = 3) -> dict:
     """(a), (b), (c) measured `repeats` times in turn, each figure the median: on a machine whose
     physics rate alone moved 13.4k-15.5k steps/s between runs, interleaving keeps the ratios
-    comparing like with like."""
+    comparing like with like. Torch gets one thread, as in a training rollout (run.rollout_torch_threads:
+    with 2, (c) fell from 0.56 to 0.51 of physics, its OpenMP workers spinning beside MuJoCo's)."""
     torch.set_num_threads(torch_threads)
     env = MHCEnv(dataclasses.replace(cfg, seed=seed))
     rng = np.random.default_rng(seed)

@@ -19,7 +19,10 @@ class RunConfig:
     eval_every: int = 10
     eval_clips: int = 16
     eval_steps: int = 150
-    torch_threads: int = 2
+    torch_threads: int = 2  # the PPO update's
+    # The rollout's: torch's OpenMP workers spin beside MuJoCo's rollout threads on 2 cores (the env
+    # benchmark's policy step: 0.56 of physics with 1 thread, 0.51 with 2).
+    rollout_torch_threads: int = 1
     tensorboard: bool = True
     init_from: str | None = None  # a policy checkpoint to start from (a curriculum step); ignored on --resume
 

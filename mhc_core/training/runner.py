@@ -163,7 +163,9 @@ class Trainer:
                    dynamic_ncols=True)
         while self.samples < cfg.run.max_samples and self.wall < cfg.run.max_wall_s:
             t0 = time.time()
+            torch.set_num_threads(cfg.run.rollout_torch_threads)
             row = self.collect()
+            torch.set_num_threads(cfg.run.torch_threads)
             row.update(ppo_update(self.model, self.opt, self.storage, cfg.ppo, self.generator))
             row.update(self.style.update())
             self.iteration += 1
