@@ -1,18 +1,33 @@
 # Figure 8A(1): walk to the goal while slashing, then fall down and get up.
 # The lower body follows the joystick toward the goal while the upper body plays sword
 # slashes, alternating right and left; at the goal the humanoid falls and gets back up.
+# The controller turns far better standing than slashing (step-6 checkpoint, 20 goals 5-10 m
+# away: 7/20 arrived when it started slashing at once, most failures circling near the start
+# with the goal behind it), so it first faces the goal, and between two slashes faces it again
+# when it has drifted more than off_course off it.
 name: a1_slash_walk_fall
 description: Walk to the goal while slashing, then fall down and get up.
 parameters:
   goal: [5.0, 0.0]
   walk_speed: 1.0
   arrive_radius: 0.6
+  facing_tolerance: 0.3   # rad: facing the goal well enough to set off
+  off_course: 1.0         # rad: between slashes, face the goal again beyond this
 variables:
   slashes: 0
 tick: 0.1
 timeout: 45.0
-initial: slash_right
+initial: face_goal
 states:
+  face_goal:
+    directive:
+      joystick: {velocity: 0.0, heading: "heading_to(goal)"}
+    transitions:
+      - {to: fall, guard: "distance_to(goal) < arrive_radius"}
+      - to: slash_right
+        guard: "time_in_state >= 0.3 and abs(heading_error(heading_to(goal))) < facing_tolerance"
+    timeout: 3.0
+    on_timeout: slash_right   # set off anyway
   slash_right:
     directive:
       combine:
@@ -22,6 +37,7 @@ states:
       - set: {slashes: "slashes + 1"}
     transitions:
       - {to: fall, guard: "distance_to(goal) < arrive_radius"}
+      - {to: face_goal, guard: "clip_finished and abs(heading_error(heading_to(goal))) > off_course"}
       - {to: slash_left, guard: clip_finished}
   slash_left:
     directive:
@@ -32,6 +48,7 @@ states:
       - set: {slashes: "slashes + 1"}
     transitions:
       - {to: fall, guard: "distance_to(goal) < arrive_radius"}
+      - {to: face_goal, guard: "clip_finished and abs(heading_error(heading_to(goal))) > off_course"}
       - {to: slash_right, guard: clip_finished}
   fall:
     on_entry:

@@ -4,17 +4,18 @@
 # b* task, so one collected data set serves them all; only rewards, terminations and gamma
 # differ. c2_goal_first.plan.yaml is this file with gamma 0.999 and its own outcomes.
 #
-# The arithmetic: the shipped controller covers ~0.4 m a decision (0.5 s): b1 and c2 take
-# 15-29 decisions to the goal (median ~22, turning included). A reward n decisions away is
-# worth gamma^(n-1): swinging now is worth 1; the goal at gamma 0.9 at best 3 * 0.9^14 = 0.69
-# (15 decisions), 3 * 0.9^21 = 0.33 at the median, less the pull's ~0.25: < 0.45 < 1, so
-# c1 swings at once. At gamma 0.999 it is worth 3 * 0.999^21 - 0.02 * 22 * ~1.8 m = 2.15 at
-# the median, 1.87 at 29 decisions: > 1, c2 walks to the goal first. Within ~1.5 m of the
-# goal (~6 decisions: 3 * 0.9^5 = 1.77) gamma 0.9 walks too; value.png shows the boundary.
+# The arithmetic: the shipped controller (step 6) reaches the goal in 2.5-5.6 s in b1 and c2,
+# 5-12 decisions of 0.5 s (median ~9). A reward n decisions away is worth gamma^(n-1): swinging
+# now is worth 1; the goal at gamma 0.7 at best 3 * 0.7^4 = 0.72 (5 decisions), 3 * 0.7^8 = 0.17
+# at the median, less the pull: < 1, so c1 swings at once. At gamma 0.999 it is worth
+# 3 * 0.999^8 - 0.02 * 9 * ~1.8 m = 2.65 at the median: > 1, c2 walks to the goal first. Within
+# ~1 m of the goal (2 decisions: 3 * 0.7 = 2.1) gamma 0.7 walks too; value.png shows the boundary.
+# (gamma was 0.9 for the step-5 controller, which took 15-29 decisions: at 0.9 the step-6
+# controller's goal is worth 3 * 0.9^8 = 1.29 at the median, and c1 swung at once in only 10 of 20.)
 name: c1_swing_now
-description: "Swing now (1, ends the episode) vs the goal (3), gamma 0.9: swings at once."
+description: "Swing now (1, ends the episode) vs the goal (3), gamma 0.7: swings at once."
 decision_period: 0.5            # s each chosen action is held
-gamma: 0.9
+gamma: 0.7
 actions:                        # directives; arguments are evaluated when the action is chosen
   walk: {joystick: {velocity: 1.0, heading: "heading"}}
   run: {joystick: {velocity: 2.0, heading: "heading"}}

@@ -83,7 +83,7 @@ def test_demos_share_their_data_and_differ_in_reward_or_discount():
         assert task.reward_of(env, swing) == task.reward_of(env, walk) == task.reward_of(env)
         assert not task.terminated(env, swing)
     c1, c2 = tasks["c1_swing_now"], tasks["c2_goal_first"]
-    assert (c1.gamma, c2.gamma) == (0.9, 0.999)
+    assert (c1.gamma, c2.gamma) == (0.7, 0.999)
     assert c1.reward == c2.reward and c1.termination == c2.termination
     at_goal = env_at(3, 0.2, 0, goal=[3.0, 0.0])
     for task in (c1, c2):

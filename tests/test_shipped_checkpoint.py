@@ -30,8 +30,8 @@ def test_shipped_checkpoint_stands_for_10s_under_idle():
 
 
 def test_shipped_checkpoint_walks_forward_under_a_joystick():
-    """Issue 4's Stage-1 test asks > 2.5 m in 5 s at 0.6 m/s; the shipped checkpoint covers 1.25 m
-    (`mhc eval stage1` has the full picture). This guards what it does against regressions."""
+    """Issue 4's Stage-1 test: the root advances > 2.5 m in 5 s at a 0.6 m/s command (the shipped
+    checkpoint covers 2.77 m of the 3.0 m; `mhc eval stage1` has the full picture)."""
     from mhc_core.directives.builders import joystick
 
     ex = MHCExecutor(n=1, seed=0)
@@ -39,6 +39,6 @@ def test_shipped_checkpoint_walks_forward_under_a_joystick():
     r = ex.execute(joystick(0.6, 0.0, seconds=6.0), 5.0)
     assert not r.state.fallen
     root = ex.trajectories[0].root
-    assert root[-1, 0] - root[0, 0] > 1.0  # forward (heading 0 is +x)
+    assert root[-1, 0] - root[0, 0] > 2.5  # forward (heading 0 is +x)
     assert abs(root[-1, 1] - root[0, 1]) < 0.5
     ex.close()

@@ -1,5 +1,5 @@
 name: c1_swing_now
-description: "Plan compiled by `mhc plan` from c1_swing_now.plan.yaml: run with planning.fsm_bridge.plan_catalog (the policy builder and policy_action; policy file policy.npz). Swing now (1, ends the episode) vs the goal (3), gamma 0.9: swings at once."
+description: "Plan compiled by `mhc plan` from c1_swing_now.plan.yaml: run with planning.fsm_bridge.plan_catalog (the policy builder and policy_action; policy file policy.npz). Swing now (1, ends the episode) vs the goal (3), gamma 0.7: swings at once."
 tick: 0.1
 timeout: 20.0
 parameters:
