@@ -60,6 +60,36 @@ def test_a1_slashes_while_walking_then_falls_and_gets_up():
         "RL_Avatar_Atk_SlashRight_Motion", "RL_Avatar_Atk_SlashLeft_Motion"}
     assert all(d.args["lower"].args["velocity"] == 1.0 for d in walking)
     assert "slashes" in record.messages[0]["message"]
+    assert visited[0] == "face_goal"  # it faces the goal before it sets off
+
+
+class SlashDrift(PointMassExecutor):
+    """A point mass that, while slashing, veers off by 0.6 rad/s instead of taking the commanded
+    heading (the shipped controller turns far worse slashing than standing)."""
+
+    def step(self, directive, events):
+        veer = directive.kind == "combine"
+        heading = self.heading
+        super().step(directive, events)
+        if veer and not self.fallen:
+            self.pos -= self.vel * self.control_dt  # undo the commanded motion: go where it faces instead
+            self.heading = heading + 0.6 * self.control_dt
+            speed = float(np.linalg.norm(self.vel[:2]))
+            self.vel[:2] = speed * np.array([math.cos(self.heading), math.sin(self.heading)])
+            self.pos += self.vel * self.control_dt
+
+
+@needs_dataset
+def test_a1_faces_the_goal_again_between_slashes_when_off_course():
+    machine = load_file(TASKS / "a1_slash_walk_fall.fsm.yaml", REAL)
+    record = Runner(machine, SlashDrift(), REAL).run_episode(0, {"goal": [8.0, 0.0]})
+    visited = states_visited(record)
+    assert record.success
+    again = [i for i, state in enumerate(visited) if state == "face_goal" and i > 0]
+    assert again and all(visited[i - 1] in ("slash_right", "slash_left") for i in again)
+    plain = load_file(TASKS / "a1_slash_walk_fall.fsm.yaml", REAL)
+    record = Runner(plain, SlashDrift(), REAL).run_episode(0, {"goal": [8.0, 0.0], "off_course": 100.0})
+    assert not record.success  # never re-aiming, the veering point mass misses the goal
 
 
 @needs_dataset
