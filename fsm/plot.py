@@ -31,7 +31,7 @@ def plot_paths(records: Sequence[EpisodeRecord], path: Path,
     FigureCanvasAgg(figure)
     axes = figure.add_subplot()
     for record in records:
-        xy = np.asarray(record.trajectory.position, float).reshape(-1, 3)[:, :2]
+        xy = _path_xy(record)
         colour = "tab:green" if record.success else "tab:red"
         axes.plot(xy[:, 0], xy[:, 1], color=colour, alpha=0.8, linewidth=1.5)
         axes.plot(*xy[0], marker="o", color="black", markersize=4)
@@ -50,6 +50,11 @@ def plot_paths(records: Sequence[EpisodeRecord], path: Path,
     axes.grid(True, alpha=0.3)
     figure.savefig(path, dpi=100)
     return Path(path)
+
+
+def _path_xy(record: EpisodeRecord) -> np.ndarray:
+    """(T, 2) the pelvis's ground track."""
+    return np.asarray(record.trajectory.position, float).reshape(-1, 3)[:, :2]
 
 
 def _mark_transitions(axes, record: EpisodeRecord, xy: np.ndarray, labelled: bool) -> None:
@@ -75,8 +80,8 @@ def _mark_parameters(axes, records: Sequence[EpisodeRecord]) -> None:
     marked: set[tuple[str, float, float]] = set()
     named: set[str] = set()
     for record in records:
-        path = np.asarray(record.trajectory.position, float).reshape(-1, 3)
-        end = path[-1, :2] if len(records) > 1 and len(path) else None
+        path = _path_xy(record)
+        end = path[-1] if len(records) > 1 and len(path) else None
         for name, value in record.parameters.items():
             if not (isinstance(value, list) and len(value) in (2, 3)):
                 continue

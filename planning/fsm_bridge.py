@@ -73,7 +73,7 @@ class PlannedAction:
                              f"task's plan actions {task.plan_actions}")
         self.policy, self.task, self.registry = policy, task, registry
         # The policy's action i is the task's action_index(policy.action_names[i]).
-        self.task_action = [task.action_index(name) for name in policy.action_names]
+        self.task_action = task.action_indices(policy.action_names)
         self.argument_names = builder_arguments(task)
         # FSM validation reads the signature: every snapshot name and goal is required.
         self.__signature__ = inspect.Signature(
@@ -93,7 +93,7 @@ class PlannedAction:
 
     def choose(self, features: np.ndarray) -> int:
         """The task's index of the policy's action for these features."""
-        return self.task_action[int(self.policy.act(features))]
+        return int(self.task_action[int(self.policy.act(features))])
 
     def function(self) -> FunctionSig:
         """`policy_action(<goals>)`: the task's index of the policy's action at the current

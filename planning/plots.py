@@ -22,11 +22,12 @@ from matplotlib.figure import Figure
 
 from fsm.expr import humanoid_env
 from fsm.runner import EpisodeRecord
+from mhc_core.directives.joystick_episodes import STAND_HEIGHT
 from mhc_core.executor_api import HumanoidState
 from planning.policy import LiftedPolicy
 from planning.task import Heatmap, PlanTask
 
-DEFAULT_HEIGHT = 0.73  # m, a standing pelvis (mhc_core.directives.builders.STAND_HEIGHT)
+DEFAULT_HEIGHT = STAND_HEIGHT  # m, a standing pelvis: what every joystick directive asks for
 
 
 class ValueMap(NamedTuple):
@@ -55,7 +56,7 @@ def value_map(task: PlanTask, policy: LiftedPolicy, height: float = DEFAULT_HEIG
             points.append(task.features_of(env))
     Q = policy.q_values(np.array(points))
     shape = (len(ys), len(xs))
-    task_index = np.array([task.action_index(name) for name in policy.action_names])
+    task_index = task.action_indices(policy.action_names)
     return ValueMap(xs, ys, Q.max(axis=1).reshape(shape),
                     task_index[Q.argmax(axis=1)].reshape(shape), heatmap)
 

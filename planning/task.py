@@ -170,6 +170,10 @@ class PlanTask:
     def outcomes_read_action(self) -> bool:
         return any(o.reads_action for o in self.evaluation.outcomes)
 
+    def action_indices(self, names: Sequence[str]) -> np.ndarray:
+        """The task's index of each named action (a policy over `plan_actions` -> the task's)."""
+        return np.array([self.action_index(name) for name in names], dtype=int)
+
     def action_index(self, action: int | str) -> int:
         """An action's index from its index or name."""
         if isinstance(action, str):

@@ -29,7 +29,7 @@ def _rate(fn, n_envs: int, steps: int) -> tuple[float, float]:
 def bench_env(cfg: EnvConfig = EnvConfig(), steps: int = 200, seed: int = 0, net: NetworkConfig = NetworkConfig(),
               torch_threads: int = 1, repeats: int = 3) -> dict:
     """(a), (b), (c) measured `repeats` times in turn, each figure the median: on a machine whose
-    physics rate alone moved 13.4k-15.5k steps/s between runs, interleaving keeps the ratios
+    physics rate alone moved 10.4k-15.5k steps/s within a day, interleaving keeps the ratios
     comparing like with like. Torch gets one thread, as in a training rollout (run.rollout_torch_threads:
     with 2, (c) fell from 0.56 to 0.51 of physics, its OpenMP workers spinning beside MuJoCo's)."""
     torch.set_num_threads(torch_threads)
@@ -61,11 +61,11 @@ def bench_env(cfg: EnvConfig = EnvConfig(), steps: int = 200, seed: int = 0, net
         row["policy"] = _rate(policy_step, n, steps)
         runs.append(row)
     env.close()
-    med = lambda f: float(np.median([f(r) for r in runs]))  # noqa: E731
-    return {"n_envs": n, "substeps": cfg.physics.substeps, "repeats": len(runs),
-            "physics_steps_per_s": round(med(lambda r: r["physics"][0])),
-            "env_steps_per_s": round(med(lambda r: r["env"][0])), "policy_steps_per_s": round(med(lambda r: r["policy"][0])),
-            "env_over_physics": round(med(lambda r: r["env"][0] / r["physics"][0]), 3),
-            "policy_over_physics": round(med(lambda r: r["policy"][0] / r["physics"][0]), 3),
-            "physics_main_us": round(med(lambda r: r["physics"][1]), 2), "env_main_us": round(med(lambda r: r["env"][1]), 2),
-            "policy_main_us": round(med(lambda r: r["policy"][1]), 2)}
+    def median(f) -> float:
+        return float(np.median([f(r) for r in runs]))
+
+    out = {"n_envs": n, "substeps": cfg.physics.substeps, "repeats": len(runs)}
+    out.update({f"{k}_steps_per_s": round(median(lambda r, k=k: r[k][0])) for k in ("physics", "env", "policy")})
+    out.update({f"{k}_over_physics": round(median(lambda r, k=k: r[k][0] / r["physics"][0]), 3) for k in ("env", "policy")})
+    out.update({f"{k}_main_us": round(median(lambda r, k=k: r[k][1]), 2) for k in ("physics", "env", "policy")})
+    return out
