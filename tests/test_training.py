@@ -36,6 +36,20 @@ def _small(samples):
     return dataclasses.replace(SMOKE, run=run, env=env, ppo=dataclasses.replace(SMOKE.ppo, steps_per_env=16, minibatch=64))
 
 
+def test_snapshots_keep_the_policy_every_n_iterations(tmp_path):
+    cfg = _small(5 * 8 * 16)
+    cfg = dataclasses.replace(cfg, run=dataclasses.replace(cfg.run, snapshot_every=2))
+    trainer = Trainer(cfg, tmp_path)
+    trainer.train(progress=False)
+    snaps = sorted(p.name for p in (tmp_path / "snapshots").iterdir())
+    assert snaps == ["policy_000002.pt", "policy_000004.pt"]
+    model, _, meta = load_policy(tmp_path / "snapshots" / "policy_000004.pt")
+    assert meta["iteration"] == 4 and meta["samples"] == 4 * 8 * 16
+    # a snapshot is the policy of its iteration, not the run's last one
+    last = trainer.model.state_dict()
+    assert any(not torch.equal(model.state_dict()[k], last[k]) for k in last)
+
+
 def test_resume_continues_bit_for_bit(tmp_path):
     per_iter = 8 * 16
     Trainer(_small(6 * per_iter), tmp_path / "straight").train(progress=False)

@@ -17,6 +17,9 @@ class RunConfig:
     max_wall_s: float = 36_000.0
     save_every: int = 10  # iterations
     eval_every: int = 10
+    # Keep the policy every this many iterations as snapshots/policy_<iteration>.pt (0: off): the
+    # quick evaluation is noisy and a run's last policy is not always its best under `mhc eval`.
+    snapshot_every: int = 0
     eval_clips: int = 16
     eval_steps: int = 150
     torch_threads: int = 2  # the PPO update's

@@ -182,6 +182,9 @@ class Trainer:
                     self.best_success = ev["success"]
                     save_policy(self.model, cfg.env, self.run_dir / "best.pt", {"iteration": self.iteration,
                                 "samples": self.samples, "wall_s": self.wall, **ev})
+            if cfg.run.snapshot_every and self.iteration % cfg.run.snapshot_every == 0:
+                save_policy(self.model, cfg.env, self.run_dir / "snapshots" / f"policy_{self.iteration:06d}.pt",
+                            {"iteration": self.iteration, "samples": self.samples, "wall_s": self.wall})
             self._log(row)
             bar.update(per_iter)
             bar.set_postfix(sps=row["samples_per_s"], rew=f"{row['reward']:.3f}", track=f"{row['track']:.3f}",
