@@ -42,3 +42,17 @@ def test_shipped_checkpoint_walks_forward_under_a_joystick():
     assert root[-1, 0] - root[0, 0] > 2.5  # forward (heading 0 is +x)
     assert abs(root[-1, 1] - root[0, 1]) < 0.5
     ex.close()
+
+
+def test_backward_upper_diagnostic_measures_travel_along_the_command():
+    """`mhc eval stage1`'s backward_upper: each case's advance is its pelvis's travel along +x
+    (the commanded direction; the humanoid faces -x) after the settling second."""
+    from mhc_core.evaluation.stage1 import _backward_upper
+
+    r = _backward_upper(clips=("Atk_SlashDown",), heights=(0.73,), seconds=2.0, settle=1.0)
+    (case,) = r["cases"]
+    assert (case["upper"], case["height_m"], r["seconds"]) == ("Atk_SlashDown", 0.73, 1.0)
+    assert case["ratio"] == pytest.approx(case["advance_m"] / 0.6)
+    assert abs(case["advance_m"]) < 2.0  # a second at walking pace, not a teleport
+    # the same seed gives the same figure
+    assert _backward_upper(clips=("Atk_SlashDown",), heights=(0.73,), seconds=2.0, settle=1.0) == r

@@ -7,20 +7,23 @@
 - stay up over 20 s with a new random command every 2 s,
 - crouch-walk with the root height lowered to 0.55 m,
 - fully specified clips (slashes, taunts, falls): success by the paper's failed-frame rule,
-- get up from a fallen pose (pelvis above 0.7 m within 5 s).
+- get up from a fallen pose (pelvis above 0.7 m within 5 s),
+- back up facing away while a sword clip drives the upper body, standing and crouched (what FSM
+  A2 asks for; a diagnostic, no target): distance covered along the commanded direction.
 """
 from __future__ import annotations
 
 import numpy as np
 
 from mhc_core import rotations as R
-from mhc_core.directives.builders import STAND_HEIGHT, clip, joystick
+from mhc_core.directives.builders import STAND_HEIGHT, clip, combine, joystick
 from mhc_core.directives.layout import LAYOUT
 from mhc_core.directives.masks import preset
 from mhc_core.evaluation.metrics import episode_metrics
 from mhc_core.executor import MHCExecutor
 
 ROOT_FOLLOW_CLIPS = ("WalkForward01", "WalkLeft01", "WalkBackward01", "RunForward")
+BACKWARD_UPPER_CLIPS = ("Standoff_Swing", "Atk_SlashRight", "Atk_SlashDown")
 CLIPS = ("Atk_SlashRight", "Atk_SlashDown", "Atk_SlashLeft", "Taunt_Roar", "Taunt_PoundChest", "Fall_Backward", "Fall_Left")
 
 
@@ -117,6 +120,33 @@ def _body_positions(ex: MHCExecutor, qpos: np.ndarray) -> np.ndarray:
     return out
 
 
+def _backward_upper(clips=BACKWARD_UPPER_CLIPS, heights=(STAND_HEIGHT, 0.55), speed=0.6, seconds=5.0,
+                    settle=1.0, checkpoint=None, seed: int = 0) -> dict:
+    """Facing -x, told to move along +x at `speed` (backward) while each clip drives the upper
+    body, restarted when it finishes as FSM A2 does; distance along +x after `settle` s."""
+    cases = [(name, float(h)) for name in clips for h in heights]
+    ex = MHCExecutor(checkpoint, n=len(cases), seed=seed)
+    ex.reset_batch(poses=["Idle_Ready"] * ex.n, headings=[np.pi] * ex.n)
+
+    def directive(name, h):
+        return combine(clip(name), joystick(speed, np.pi, direction=0.0, height=h, seconds=seconds + 1))
+
+    ds = [directive(*c) for c in cases]
+    start, fell, chunk = None, np.zeros(ex.n, bool), 0.5
+    for k in range(int(round(seconds / chunk))):
+        if k == int(round(settle / chunk)):
+            start = ex.env.state.body_pos[:, 0, 0].copy()
+        out = ex.execute_batch(ds, chunk)
+        fell |= np.array([o.state.fallen for o in out])
+        ds = [directive(*c) if "clip_finished" in o.events else d for c, d, o in zip(cases, ds, out)]
+    advance = ex.env.state.body_pos[:, 0, 0] - start
+    want = speed * (seconds - settle)
+    rows = [{"upper": name, "height_m": h, "advance_m": float(a), "ratio": float(a / want), "fell": bool(f)}
+            for (name, h), a, f in zip(cases, advance, fell)]
+    return {"command_m_s": speed, "seconds": seconds - settle, "cases": rows,
+            "mean_ratio": float(np.mean([r["ratio"] for r in rows])), "fall_rate": float(fell.mean())}
+
+
 def _getup(ex: MHCExecutor, seed: int) -> dict:
     ex.reset_batch(poses=["fallen"] * ex.n, seed=seed)
     ex.execute_batch([joystick(0.0, 0.0, seconds=6)] * ex.n, 5.0)
@@ -140,6 +170,7 @@ def stage1_checks(checkpoint=None, seed: int = 0, n: int = 8, stay_up_episodes: 
         "crouch_walk": _crouch(MHCExecutor(checkpoint, n=2, seed=seed)),
         "clips": _clips(one),
         "getup": _getup(batch, seed),
+        "backward_upper": _backward_upper(checkpoint=checkpoint, seed=seed),
     }
     result["targets"] = {"velocity_error_below_0.2": result["walk_run"]["mean_velocity_error_m_s"] < 0.2,
                          "turn_within_2s": result["turn"]["within_2s"] >= 0.95,
