@@ -2,6 +2,9 @@
 # Lower body: joystick with a low pelvis, moving toward the goal (direction) while facing
 # the opposite way (heading = goal direction + pi). Upper body: a sword swing clip, restarted
 # each time it finishes.
+# As in A1, the controller turns far better standing than crouched and swinging, so it first
+# turns its back to the goal standing, and turns again between two swings when it has drifted
+# more than off_course off that heading. A fall is not the end: it gets up and carries on.
 name: a2_crouch_walk_backwards
 description: Crouch-walk toward the goal facing away from it while swinging the sword.
 parameters:
@@ -9,10 +12,23 @@ parameters:
   walk_speed: 0.6
   crouch_height: 0.55
   arrive_radius: 0.6
+  facing_tolerance: 0.3   # rad: back to the goal well enough to set off
+  off_course: 1.0         # rad: between swings, turn away from the goal again beyond this
+variables:
+  falls: 0
 tick: 0.1
 timeout: 60.0
-initial: crouch_swing
+initial: turn_away
 states:
+  turn_away:
+    directive:
+      joystick: {velocity: 0.0, heading: "angle_wrap(heading_to(goal) + pi)"}
+    transitions:
+      - {to: arrived, guard: "distance_to(goal) < arrive_radius"}
+      - to: crouch_swing
+        guard: "time_in_state >= 0.3 and abs(heading_error(angle_wrap(heading_to(goal) + pi))) < facing_tolerance"
+    timeout: 3.0
+    on_timeout: crouch_swing   # set off anyway
   crouch_swing:
     directive:
       combine:
@@ -25,8 +41,18 @@ states:
             height: crouch_height
     transitions:
       - {to: arrived, guard: "distance_to(goal) < arrive_radius"}
-      - {to: fell, guard: fallen}
+      - {to: get_up, guard: fallen}
+      - {to: turn_away, guard: "clip_finished and abs(heading_error(angle_wrap(heading_to(goal) + pi))) > off_course"}
       - {to: crouch_swing, guard: clip_finished}   # swing again
+  get_up:
+    on_entry:
+      - set: {falls: "falls + 1"}
+      - log: "fell at t={time} (fall {falls}); getting up"
+    directive: idle         # MHC recovers by itself once down
+    transitions:
+      - {to: turn_away, guard: "got_up or (not fallen and time_in_state > 0.5)"}
+    timeout: 10.0
+    on_timeout: fell
   arrived:
     final: true
     success: true

@@ -96,12 +96,38 @@ def test_a1_faces_the_goal_again_between_slashes_when_off_course():
 def test_a2_crouch_walks_toward_the_goal_facing_away():
     record, executor = run("a2_crouch_walk_backwards")
     assert record.success
-    for directive in executor.directives:
+    visited = states_visited(record)
+    assert visited[0] == "turn_away" and "crouch_swing" in visited  # back to the goal before it sets off
+    walking = [d for d in executor.directives if d.kind == "combine"]
+    assert walking
+    for directive in walking:
         lower, upper = directive.args["lower"].args, directive.args["upper"].args
         assert lower["height"] == 0.55 and upper["name"] == "RL_Avatar_Standoff_Swing_Motion"
         # facing is the travel direction turned around
         assert math.cos(lower["heading"] - lower["direction"]) == pytest.approx(-1.0)
     assert np.linalg.norm(np.array(record.trajectory.position[-1][:2]) - [4.0, 2.0]) < 0.6
+
+
+class FallsOnceSwinging(PointMassExecutor):
+    """A point mass that falls once, 1.5 s into crouch-walking while swinging, and gets up 1 s later."""
+
+    def step(self, directive, events):
+        super().step(directive, events)
+        swinging = directive.kind == "combine"
+        if swinging and not getattr(self, "fell_once", False) and self.time > 1.5:
+            self.fell_once, self.fallen, self.down_since = True, True, self.time
+            events.add("fallen")
+
+
+@needs_dataset
+def test_a2_gets_up_after_a_fall_and_carries_on():
+    machine = load_file(TASKS / "a2_crouch_walk_backwards.fsm.yaml", REAL)
+    record = Runner(machine, FallsOnceSwinging(), REAL).run_episode(0, {"goal": [6.0, 0.0]})
+    visited = states_visited(record)
+    assert record.success
+    i = visited.index("get_up")
+    assert visited[i - 1] == "crouch_swing" and visited[i + 1] == "turn_away" and "crouch_swing" in visited[i + 1:]
+    assert any("fall 1" in m["message"] for m in record.messages)
 
 
 @needs_dataset
