@@ -49,10 +49,11 @@ def test_backward_upper_diagnostic_measures_travel_along_the_command():
     (the commanded direction; the humanoid faces -x) after the settling second."""
     from mhc_core.evaluation.stage1 import _backward_upper
 
-    r = _backward_upper(clips=("Atk_SlashDown",), heights=(0.73,), seconds=2.0, settle=1.0)
-    (case,) = r["cases"]
-    assert (case["upper"], case["height_m"], r["seconds"]) == ("Atk_SlashDown", 0.73, 1.0)
+    r = _backward_upper(clips=(None, "Atk_SlashDown"), heights=(0.73,), seconds=2.0, settle=1.0)
+    alone, case = r["cases"]
+    assert (alone["upper"], case["upper"], case["height_m"], r["seconds"]) == ("none", "Atk_SlashDown", 0.73, 1.0)
     assert case["ratio"] == pytest.approx(case["advance_m"] / 0.6)
+    assert (r["mean_ratio"], r["joystick_alone_ratio"]) == (case["ratio"], alone["ratio"])
     assert abs(case["advance_m"]) < 2.0  # a second at walking pace, not a teleport
     # the same seed gives the same figure
-    assert _backward_upper(clips=("Atk_SlashDown",), heights=(0.73,), seconds=2.0, settle=1.0) == r
+    assert _backward_upper(clips=(None, "Atk_SlashDown"), heights=(0.73,), seconds=2.0, settle=1.0) == r

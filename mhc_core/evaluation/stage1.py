@@ -23,7 +23,8 @@ from mhc_core.evaluation.metrics import episode_metrics
 from mhc_core.executor import MHCExecutor
 
 ROOT_FOLLOW_CLIPS = ("WalkForward01", "WalkLeft01", "WalkBackward01", "RunForward")
-BACKWARD_UPPER_CLIPS = ("Standoff_Swing", "Atk_SlashRight", "Atk_SlashDown")
+# None: the joystick alone (root channels only), for contrast
+BACKWARD_UPPER_CLIPS = (None, "Standoff_Swing", "Atk_SlashRight", "Atk_SlashDown")
 CLIPS = ("Atk_SlashRight", "Atk_SlashDown", "Atk_SlashLeft", "Taunt_Roar", "Taunt_PoundChest", "Fall_Backward", "Fall_Left")
 
 
@@ -129,7 +130,8 @@ def _backward_upper(clips=BACKWARD_UPPER_CLIPS, heights=(STAND_HEIGHT, 0.55), sp
     ex.reset_batch(poses=["Idle_Ready"] * ex.n, headings=[np.pi] * ex.n)
 
     def directive(name, h):
-        return combine(clip(name), joystick(speed, np.pi, direction=0.0, height=h, seconds=seconds + 1))
+        lower = joystick(speed, np.pi, direction=0.0, height=h, seconds=seconds + 1)
+        return lower if name is None else combine(clip(name), lower)
 
     ds = [directive(*c) for c in cases]
     start, fell, chunk = None, np.zeros(ex.n, bool), 0.5
@@ -141,10 +143,16 @@ def _backward_upper(clips=BACKWARD_UPPER_CLIPS, heights=(STAND_HEIGHT, 0.55), sp
         ds = [directive(*c) if "clip_finished" in o.events else d for c, d, o in zip(cases, ds, out)]
     advance = ex.env.state.body_pos[:, 0, 0] - start
     want = speed * (seconds - settle)
-    rows = [{"upper": name, "height_m": h, "advance_m": float(a), "ratio": float(a / want), "fell": bool(f)}
+    rows = [{"upper": name or "none", "height_m": h, "advance_m": float(a), "ratio": float(a / want), "fell": bool(f)}
             for (name, h), a, f in zip(cases, advance, fell)]
+
+    def mean_ratio(alone: bool):
+        picked = [r["ratio"] for r in rows if (r["upper"] == "none") == alone]
+        return float(np.mean(picked)) if picked else None
+
     return {"command_m_s": speed, "seconds": seconds - settle, "cases": rows,
-            "mean_ratio": float(np.mean([r["ratio"] for r in rows])), "fall_rate": float(fell.mean())}
+            "mean_ratio": mean_ratio(alone=False), "joystick_alone_ratio": mean_ratio(alone=True),
+            "fall_rate": float(fell.mean())}
 
 
 def _getup(ex: MHCExecutor, seed: int) -> dict:
