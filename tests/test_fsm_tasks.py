@@ -19,9 +19,9 @@ needs_dataset = pytest.mark.skipif(not REAL_CLIPS, reason="motion dataset not on
 REAL = Catalog(registry=REGISTRY, clips=REAL_CLIPS)
 
 
-def run(task, seed=0, **overrides):
+def run(task, seed=0, executor=None, **overrides):
     machine = load_file(TASKS / f"{task}.fsm.yaml", REAL)
-    executor = PointMassExecutor()
+    executor = executor or PointMassExecutor()
     return Runner(machine, executor, REAL).run_episode(seed, overrides), executor
 
 
@@ -81,14 +81,12 @@ class SlashDrift(PointMassExecutor):
 
 @needs_dataset
 def test_a1_faces_the_goal_again_between_slashes_when_off_course():
-    machine = load_file(TASKS / "a1_slash_walk_fall.fsm.yaml", REAL)
-    record = Runner(machine, SlashDrift(), REAL).run_episode(0, {"goal": [8.0, 0.0]})
+    record, _ = run("a1_slash_walk_fall", executor=SlashDrift(), goal=[8.0, 0.0])
     visited = states_visited(record)
     assert record.success
     again = [i for i, state in enumerate(visited) if state == "face_goal" and i > 0]
     assert again and all(visited[i - 1] in ("slash_right", "slash_left") for i in again)
-    plain = load_file(TASKS / "a1_slash_walk_fall.fsm.yaml", REAL)
-    record = Runner(plain, SlashDrift(), REAL).run_episode(0, {"goal": [8.0, 0.0], "off_course": 100.0})
+    record, _ = run("a1_slash_walk_fall", executor=SlashDrift(), goal=[8.0, 0.0], off_course=100.0)
     assert not record.success  # never re-aiming, the veering point mass misses the goal
 
 
@@ -121,8 +119,7 @@ class FallsOnceSwinging(PointMassExecutor):
 
 @needs_dataset
 def test_a2_gets_up_after_a_fall_and_carries_on():
-    machine = load_file(TASKS / "a2_crouch_walk_backwards.fsm.yaml", REAL)
-    record = Runner(machine, FallsOnceSwinging(), REAL).run_episode(0, {"goal": [6.0, 0.0]})
+    record, _ = run("a2_crouch_walk_backwards", executor=FallsOnceSwinging(), goal=[6.0, 0.0])
     visited = states_visited(record)
     assert record.success
     i = visited.index("get_up")
