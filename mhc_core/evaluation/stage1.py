@@ -103,8 +103,10 @@ def _clips(ex: MHCExecutor) -> dict:
         g = ref[:, LAYOUT.slices["global_pos"]].reshape(-1, 17, 3)
         sim = np.array([q for q in ex.trajectories[0].qpos])
         body = _body_positions(ex, sim)
-        n = min(len(g), len(body) - 1)
-        m = episode_metrics(body[1:n + 1], g[:n], ex.control_dt)
+        # body[k] is the state after k steps, which the env compares with directive row k; frame 0
+        # (placed there) is left out, as the evaluation harness leaves it out
+        n = min(len(g), len(body))
+        m = episode_metrics(body[1:n], g[1:n], ex.control_dt)
         rows.append({"clip": name, "success": m.success, "mpjpe_mm": m.mpjpe_mm})
     return {"cases": rows, "success": float(np.mean([r["success"] for r in rows]))}
 
