@@ -107,7 +107,9 @@ def _clips(ex: MHCExecutor) -> dict:
         # (placed there) is left out, as the evaluation harness leaves it out
         n = min(len(g), len(body))
         m = episode_metrics(body[1:n], g[1:n], ex.control_dt)
-        rows.append({"clip": name, "success": m.success, "mpjpe_mm": m.mpjpe_mm})
+        # the lowest pelvis against the clip's own: a slash that ends on the ground fell
+        rows.append({"clip": name, "success": m.success, "mpjpe_mm": m.mpjpe_mm,
+                     "pelvis_min_m": float(body[1:n, 0, 2].min()), "clip_pelvis_min_m": float(g[1:n, 0, 2].min())})
     return {"cases": rows, "success": float(np.mean([r["success"] for r in rows]))}
 
 
