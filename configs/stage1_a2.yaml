@@ -1,7 +1,7 @@
 # Curriculum step 8 (warm start from the shipped step 6, checkpoints/mhc_policy.pt at 11.8M).
 # Step 6 cannot walk backward under an upper-body directive: told to back up at 0.6 m/s facing
-# away while any of 7 sword clips drives the upper body it covers -0.5..+0.4 m in 4 s at 0.55 m
-# and most attempts at 1.0 m/s fall (/work/notes/back_upper.py in the session-6 note). Step 7 made
+# away while a sword clip drives the upper body it covers -0.54..+0.54 m in 4 s, -0.09 of the
+# distance on average (`mhc eval stage1`, backward_upper; results/eval/stage1.json). Step 7 made
 # backward-crouched-with-upper-body commands 1.5% of episodes (0.4 joystick x 0.25 backward x 0.3
 # crouched x 1/2 joystick_upper) and learnt nothing of it in 6M samples. Here it is ~7% (0.6 x 0.4
 # x 0.45 x 2/3) and backward-with-upper-body ~16%; the sword clips that drive the upper body are
