@@ -2,9 +2,10 @@
 # After 6.8M samples of step 8 the policy backed up under a root-only command at 0.66 of the
 # commanded speed, but with a clip driving the upper body at 0.1-0.2 (`python
 # bench/backward_per_clip.py --checkpoint runs/stage1_a2/snapshots/policy_001500.pt`: all 36
-# clips' upper bodies 0.13 on average, WalkBackward01's own 0.11), flat over the last 2.5M samples. Is it the share of such commands or something the share cannot fix? Here most
-# joystick episodes carry an upper body and most commands go backward, at walking speeds
-# (0.3-0.9 m/s, the data's backward walks; step 8 asked up to 1.2 m/s backward and sideways).
+# clips' upper bodies 0.13 on average, WalkBackward01's own 0.11), flat over the last 2.5M samples.
+# Is it the share of such commands or something the share cannot fix? Here most joystick
+# episodes carry an upper body and most commands go backward, at walking speeds (0.3-0.9 m/s,
+# the data's backward walks; step 8 asked up to 1.2 m/s backward and sideways).
 env:
   n_envs: 128
   nthread: 2
