@@ -42,7 +42,7 @@ def main() -> None:
     env = MHCEnv(dataclasses.replace(cfg, n_envs=len(cfg.clips), seed=0, auto_reset=False, fallen_init_prob=0.0))
     upper = preset("joystick_upper")
     for i, d in enumerate(env.clip_directives.full):
-        values = np.concatenate([d.values, np.repeat(d.values[-1:], max(0, env.max_len - d.length), 0)])[:env.max_len]
+        values = d.values.copy()  # the env holds its last step past the end, as for any directive
         heading = float(R.heading(R.from_wxyz(d.qpos[0, 3:7])))
         write_commands(values, np.tile([SPEED, heading + np.pi, heading, args.height], (len(values), 1)))
         mask = upper & d.mask

@@ -26,6 +26,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 
 from mhc_core import config as config_io  # noqa: E402
 from mhc_core.training.config import TrainConfig  # noqa: E402
+from mhc_core.training.ppo import approx_kl  # noqa: E402
 from mhc_core.training.runner import Trainer  # noqa: E402
 
 
@@ -35,8 +36,7 @@ def start_kl(model, storage) -> float:
     act = storage.actions.reshape(-1, storage.actions.shape[-1])
     with torch.enable_grad():
         logp = model.distribution(obs).log_prob(act).sum(-1).detach()
-    diff = logp - storage.log_probs.reshape(-1)
-    return float(((diff.exp() - 1) - diff).mean())
+    return approx_kl(logp, storage.log_probs.reshape(-1))
 
 
 def main() -> None:

@@ -51,7 +51,7 @@ def ppo_update(model: ActorCritic, opt: torch.optim.Optimizer, storage: RolloutS
             nn.utils.clip_grad_norm_(model.critic.parameters(), cfg.max_grad_norm)
             opt.step()
             with torch.no_grad():
-                kl = ((ratio - 1) - (logp - old_logp)).mean().item()
+                kl = approx_kl(logp, old_logp)
                 stats["policy_loss"] += pg.item()
                 stats["value_loss"] += v_loss.item()
                 stats["approx_kl"] += kl
@@ -62,6 +62,12 @@ def ppo_update(model: ActorCritic, opt: torch.optim.Optimizer, storage: RolloutS
     out = {k: v / max(n, 1) for k, v in stats.items()}
     out["lr"] = opt.param_groups[0]["lr"]
     return out
+
+
+def approx_kl(logp: torch.Tensor, old_logp: torch.Tensor) -> float:
+    """The k3 estimator of KL(old || new) from log-probabilities of the old policy's actions."""
+    diff = logp - old_logp
+    return ((diff.exp() - 1) - diff).mean().item()
 
 
 def adapt_lr(opt: torch.optim.Optimizer, kl: float, cfg: PPOConfig) -> None:
