@@ -225,3 +225,38 @@ def test_a_fallen_starts_path_waits_during_its_grace(lib):
     env.step(np.zeros((1, 31)))  # grace over: the path moves on from there
     assert env.path_xy[0][0] == pytest.approx(env.state.body_pos[0, 0, 0] + 0.0, abs=0.1)
     env.close()
+
+
+def _placed_in_full(env, table, i):
+    """Humanoid i's whole directive as a reset that wrote every row would have written it."""
+    from mhc_core.directives.directive import place_values
+
+    rows = place_values(np.empty_like(table[0]), table[env._slot[i]], env._placement[i], env.mask[i])
+    return np.concatenate([rows, np.repeat(rows[-1:], env.values.shape[1] - len(rows), 0)])
+
+
+def test_lazily_placed_rows_are_those_of_a_full_write(lib):
+    """A drawn episode's rows are placed as the window reaches them, from the bank entry it drew;
+    an entry the bank renews first gets its episodes' remaining rows placed from the old values."""
+    env = MHCEnv(EnvConfig(n_envs=6, bank_size=4, nthread=1, seed=5, fallen_init_prob=0.0), library=lib)
+    env.reset()
+    table = env.bank.table.copy()
+    lazy = np.flatnonzero(env._slot >= 0)
+    assert len(lazy) == env.n  # no joystick episodes here: every one is placed lazily
+    expected = {i: _placed_in_full(env, table, i) for i in lazy}
+    for _ in range(20):
+        out = env.step(np.zeros((env.n, env.model.nu), np.float32))
+        assert not out.done.any()
+    for i in lazy:
+        written = env._written[i]
+        assert written == env.t[i] + max(env.cfg.window) + 2
+        np.testing.assert_array_equal(env.values[i, :written], expected[i][:written])
+    victim = env._slot[0]
+    env._release_slot(victim)  # what bank.refresh calls before it renews the entry
+    env.bank._fill(victim, 12345)
+    assert not np.array_equal(env.bank.table[victim], table[victim])
+    released = lazy[env._slot[lazy] < 0]
+    assert 0 in released
+    for i in released:
+        np.testing.assert_array_equal(env.values[i], expected[i])  # every row, from the old entry
+    env.close()

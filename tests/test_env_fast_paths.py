@@ -96,7 +96,7 @@ def ref_tracking_errors(s, ref, mask):
     sl = LAYOUT.slices
     n = len(ref)
     root_pos, root_rot = s.body_pos[:, 0], s.body_rot[:, 0]
-    rel = np.einsum("nji,njk->nik", R.quat_to_matrix(root_rot), _rot6d_to_matrix(ref[:, sl["root_rot"]]))
+    rel = np.einsum("nji,njk->nik", R.quat_to_matrix(root_rot), _rot6d_to_matrix(ref[:, sl["root_rot"]].astype(np.float64)))
     angle = np.arccos(np.clip((np.trace(rel, axis1=1, axis2=2) - 1) / 2, -1, 1))
     sim = {"root_z": root_pos[:, 2:3], "root_linvel": s.qvel[:, :3],
            "root_angvel": R.quat_rotate(root_rot, s.qvel[:, 3:6]), "root_xy": root_pos[:, :2], "dof": s.qpos[:, 7:],
@@ -183,7 +183,7 @@ def test_rollout_matches_reference_implementations(lib, action_scale):
             _close(errors[term][0], err2, term)
             np.testing.assert_array_equal(errors[term][1], given)
         np.testing.assert_array_equal(_drifted_with(env, s, ref_next, mask), ref_drifted(env, s, ref_next, mask))
-        _close(out.final_obs, ref_observe(s, rows_final, mask), "final_obs")
+        _close(out.final_obs, ref_observe(s, rows_final, mask)[out.done], "final_obs")
         _close(out.obs, ref_observe(env.state, _window_rows(env, env.t), env.mask), "obs")
         resets += int((out.terminated | out.truncated).sum())
     assert resets > 10 and len(presets) >= 6, (resets, presets)  # the rollout covered resets and masks

@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from mhc_core import kernels
 from mhc_core import rotations as R
 from mhc_core.directives.layout import LAYOUT
 from mhc_core.skeleton import N_BODIES
@@ -146,6 +147,29 @@ def transform_values(values: np.ndarray, yaw: float, pivot_xy, translation_xy, o
     out[:, _VX] = c * x - s * y
     out[:, _VY] = s * x + c * y
     return out
+
+
+def placement(yaw: float, pivot_xy) -> np.ndarray:
+    """(cos, sin, pivot x, pivot y) float32: a turn by yaw about the vertical through pivot, as
+    place_values and place_rows take it."""
+    return np.array([np.cos(yaw), np.sin(yaw), pivot_xy[0], pivot_xy[1]], np.float32)
+
+
+def place_values(out: np.ndarray, values: np.ndarray, place: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """out = transform_values(values, yaw, pivot_xy, (0, 0)) zeroed where the mask is False, in one
+    compiled pass (a reset places a whole 300-step episode this way); place = placement(yaw,
+    pivot_xy). `out` may be `values`."""
+    kernels.place_directive(out, values, place[0], place[1], place[2], place[3], _PX, _PY, _VX, _VY, mask)
+    return out
+
+
+def place_rows(values: np.ndarray, table: np.ndarray, slots: np.ndarray, places: np.ndarray, mask: np.ndarray,
+               written: np.ndarray, upto: np.ndarray) -> None:
+    """In place, for each humanoid i with slots[i] >= 0: rows written[i] .. upto[i] of values[i]
+    (N, T, D) become place_values of entry table[slots[i]] by places[i] under mask[i], past the
+    entry's end its last row held; written[i] moves up to upto[i]. The same numbers place_values
+    writes, a few rows at a time: an episode's rows are placed as its window reaches them."""
+    kernels.place_rows(values, table, slots, places, mask, written, upto, _PX, _PY, _VX, _VY)
 
 
 def transform_qvel(qvel: np.ndarray, yaw: float) -> np.ndarray:

@@ -3,13 +3,14 @@ with random in-plane rotations, and per-episode masks."""
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
 from mhc_core import rotations as R
-from mhc_core.directives.directive import (Directive, concatenate, from_features, transform_qpos, transform_qvel,
-                                           transform_values)
+from mhc_core.directives.directive import (Directive, concatenate, from_features, place_values, placement,
+                                           transform_qpos, transform_qvel, transform_values)
 from mhc_core.directives.joystick_episodes import STAND_HEIGHT, JoystickEpisodes, command_sequence, write_commands
 from mhc_core.directives.masks import TRAINING_PRESETS, drop_joints, preset
 from mhc_core.directives.layout import LAYOUT
@@ -117,60 +118,87 @@ class DirectiveBank:
 
     Building one episode costs ~5 ms (forward kinematics of the M+ segments); a reset draws from
     the bank instead and only applies a fresh random yaw and mask (~0.1 ms), so resets stay cheap
-    while the bank's contents keep changing."""
+    while the bank's contents keep changing. The entries' values live in one (size, L, D) table,
+    which the environment places rows of as its humanoids reach them."""
 
     def __init__(self, source: ClipDirectives, cfg: EpisodeConfig, rng: np.random.Generator, size: int = 512):
         self.source, self.cfg, self.rng = source, cfg, rng
         # Each entry is a pure function of its own seed, so the bank is saved as its seeds.
         self.seeds = [int(s) for s in rng.integers(2**63, size=size)]
-        self.items = [self._make(s) for s in self.seeds]
+        self.table = np.empty((size, cfg.length, LAYOUT.size), np.float32)
+        self.items: list[Directive] = [None] * size  # type: ignore[list-item]
+        for slot, seed in enumerate(self.seeds):
+            self._fill(slot, seed)
 
     def _make(self, seed: int) -> Directive:
         segments = sample_segments(self.source, np.random.default_rng(seed), self.cfg)
         return concatenate(segments).slice(0, self.cfg.length)
 
-    def refresh(self, count: int) -> None:
+    def _fill(self, slot: int, seed: int) -> None:
+        d = self._make(seed)
+        self.table[slot] = d.values
+        object.__setattr__(d, "values", self.table[slot])  # its table row: one copy of the bank in memory
+        self.seeds[slot], self.items[slot] = seed, d
+
+    def refresh(self, count: int, before_replace: Callable[[int], None] | None = None) -> None:
+        """Renew `count` random entries; before_replace(slot) runs before an entry's values change
+        (the environment finishes placing the episodes that read it)."""
         for _ in range(count):
             slot, seed = int(self.rng.integers(len(self.items))), int(self.rng.integers(2**63))
-            self.seeds[slot], self.items[slot] = seed, self._make(seed)
+            if before_replace is not None:
+                before_replace(slot)
+            self._fill(slot, seed)
 
     def restore(self, seeds: list[int]) -> None:
-        changed = {i for i, s in enumerate(seeds) if i >= len(self.seeds) or self.seeds[i] != s}
-        self.seeds = list(seeds)
-        self.items = [self.items[i] if i not in changed else self._make(s) for i, s in enumerate(seeds)]
+        if len(seeds) != len(self.seeds):
+            raise ValueError(f"a bank of {len(self.seeds)} entries cannot restore {len(seeds)} seeds")
+        for slot, seed in enumerate(seeds):
+            if self.seeds[slot] != seed:
+                self._fill(slot, int(seed))
 
-    def draw(self, rng: np.random.Generator, episode_cfg: EpisodeConfig, out: np.ndarray | None = None) -> EpisodeStart:
+    def draw(self, rng: np.random.Generator, episode_cfg: EpisodeConfig, out: np.ndarray | None = None,
+             lazy: bool = False) -> EpisodeStart:
         """An entry at a fresh random yaw (about its own first root position) with a fresh mask,
         its values written into `out` (L, D) when given (a reset writes the env's buffer directly).
+        With `lazy`, an entry taken as it is leaves its values unwritten (values None; the start's
+        slot and placement say what place_rows writes); a joystick episode is always written.
 
         What place(d, yaw, d's start).with_mask(mask) gives, without building Directive objects:
         a reset needs only the masked values and the first frame's pose (the bank's entries were
         validated when made), and transforming all frames' qpos cost ~1 ms per reset."""
-        d = self.items[int(rng.integers(len(self.items)))]
+        slot = int(rng.integers(len(self.items)))
+        d = self.items[slot]
         yaw = rng.uniform(-np.pi, np.pi) if episode_cfg.random_yaw else 0.0
-        values = np.empty_like(d.values) if out is None else out
-        np.copyto(values, d.values)
+        source = d.values
         js = episode_cfg.joystick
         if js.prob > 0 and rng.random() < js.prob:
+            source = np.empty_like(d.values) if out is None else out
+            np.copyto(source, d.values)
             start_heading = float(R.heading(R.from_wxyz(d.qpos[0, 3:7])))
-            write_commands(values, command_sequence(rng, js, len(values), d.fps, start_heading, episode_cfg.stand_height))
+            write_commands(source, command_sequence(rng, js, len(source), d.fps, start_heading, episode_cfg.stand_height))
             mask, label = sample_mask(rng, episode_cfg, js.masks)
             label = "joystick:" + label
+            lazy, slot = False, -1
         else:
             mask, label = sample_mask(rng, episode_cfg)
         pivot = d.values[0, LAYOUT.slices["root_xy"]].astype(np.float64)
         mask = d.mask & mask
-        transform_values(values, yaw, pivot, np.zeros(2), out=values)
-        np.multiply(values, mask, out=values)  # zero where masked, as a Directive's are
+        place = placement(yaw, pivot)
+        values = None
+        if not lazy:
+            values = place_values(np.empty_like(d.values) if out is None else out, source, place, mask)
+            slot = -1
         return EpisodeStart(values, mask, label, transform_qpos(d.qpos[:1], yaw, pivot, np.zeros(2))[0],
-                            transform_qvel(d.qvel[:1], yaw)[0])
+                            transform_qvel(d.qvel[:1], yaw)[0], slot, place)
 
 
 @dataclass(frozen=True)
 class EpisodeStart:
     """A training episode's directive as the environment stores it, and the pose it starts in."""
-    values: np.ndarray  # (L, D) float32, world frame, zero where masked
+    values: np.ndarray | None  # (L, D) float32, world frame, zero where masked; None: placed lazily
     mask: np.ndarray  # (D,) bool
     label: str
     qpos0: np.ndarray  # (38,)
     qvel0: np.ndarray  # (37,)
+    slot: int = -1  # the bank entry whose rows place_rows places (lazily), else -1
+    placement: np.ndarray | None = None  # (cos, sin, pivot x, pivot y) float32, with slot

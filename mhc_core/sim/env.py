@@ -10,7 +10,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from mhc_core.directives.directive import Directive
+from mhc_core import kernels
+from mhc_core.directives.directive import Directive, place_rows
 from mhc_core.directives.episodes import ClipDirectives, DirectiveBank, EpisodeConfig
 from mhc_core.directives.layout import LAYOUT, OBS_INDEX
 from mhc_core.motion.library import MotionLibrary, load_library
@@ -19,13 +20,14 @@ from mhc_core.sim.character import PhysicsConfig, build_model
 from mhc_core.sim.fallen import FallenPool
 from mhc_core.sim.observations import OBS_STEP, PROPRIO_SIZE, directive_window, proprioception
 from mhc_core.sim.physics import BatchedPhysics, BodyState
-from mhc_core.sim.rewards import RewardConfig, energy_cost, per_body_all, per_body_sum, tracking_reward
+from mhc_core.sim.rewards import RewardConfig, energy_cost, tracking_reward
 from mhc_core.skeleton import BODY_INDEX, BODY_NAMES
 
 # Bodies allowed on the ground: feet, and the props' frames (the sword's is at its tip).
 GROUND_OK = ("right_foot", "left_foot", "sword", "shield")
 PELVIS_FALLEN = 0.35  # m: lying or sitting; the data's deepest crouch keeps the pelvis near 0.5
 FALL_HEIGHT = {name: (0.3 if name == "head" else 0.15) for name in BODY_NAMES if name not in GROUND_OK}
+_DRIFT_FIELDS = np.array([LAYOUT.slices[f].start for f in ("root_xy", "root_linvel", "global_pos")])
 
 
 @dataclass(frozen=True)
@@ -83,8 +85,15 @@ class StepOutput:
     reward: np.ndarray  # (N,)
     terminated: np.ndarray  # (N,) bool: fell or blew up (no bootstrap)
     truncated: np.ndarray  # (N,) bool: directive ended (bootstrap from final_obs)
-    final_obs: np.ndarray  # (N, obs_size): the last observation before an auto-reset
+    # (n_done, obs_size): the last observations of the humanoids that finished this step, before
+    # any auto-reset, in index order (rows of np.flatnonzero(done)); only those, as copying the
+    # whole (N, obs_size) array cost more than observing them
+    final_obs: np.ndarray
     info: dict = field(default_factory=dict)
+
+    @property
+    def done(self) -> np.ndarray:
+        return self.terminated | self.truncated
 
 
 class MHCEnv:
@@ -102,6 +111,13 @@ class MHCEnv:
         self.max_len = cfg.episode.length
         pad = self.max_len + max(cfg.window) + 1
         self.values = np.zeros((self.n, pad, LAYOUT.size), np.float32)
+        # A drawn episode's rows are placed as the window reaches them (a reset writing all 300 rows
+        # was a third of its cost): humanoid i shows bank entry _slot[i] (-1: values written in full)
+        # by _placement[i], rows below _written[i] in place: between steps, all that the next reads.
+        self._slot = np.full(self.n, -1)
+        self._placement = np.zeros((self.n, 4), np.float32)
+        self._written = np.zeros(self.n, np.int64)
+        self._lookahead = max(cfg.window) + 2
         self.mask = np.zeros((self.n, LAYOUT.size), bool)
         self.length = np.full(self.n, self.max_len)
         self.t = np.zeros(self.n, np.int64)
@@ -124,7 +140,9 @@ class MHCEnv:
     _ARRAYS = ("values", "mask", "length", "t", "fallen_steps", "grace", "prev_actions", "episode_return", "path_xy")
 
     def get_state(self) -> dict:
-        """Everything needed to continue bit-for-bit (the bank is stored as its seeds)."""
+        """Everything needed to continue bit-for-bit (the bank is stored as its seeds; every
+        episode's rows are placed first, the numbers they would have had)."""
+        self._place_rows(np.full(self.n, self.values.shape[1]))
         st = {k: getattr(self, k).copy() for k in self._ARRAYS}
         st.update(physics=self.physics.state.copy(), sensors=self.physics._sensors.copy(), labels=list(self.labels),
                   blowups=self.blowups, rng=self.rng.bit_generator.state, bank_seeds=list(self.bank.seeds))
@@ -134,6 +152,7 @@ class MHCEnv:
         for k in self._ARRAYS:
             if k in st:
                 getattr(self, k)[...] = st[k]
+        self._slot[:] = -1  # the saved values are whole
         self.physics.state[...] = st["physics"]
         self.physics._sensors[...] = st["sensors"]
         self.labels, self.blowups = list(st["labels"]), int(st["blowups"])
@@ -156,6 +175,11 @@ class MHCEnv:
     def _directive_written(self, i: int, L: int, mask: np.ndarray, label: str) -> None:
         """Humanoid i's first L directive rows are in place: hold the last, start at step 0."""
         self.values[i, L:] = self.values[i, L - 1]  # hold the last step: the window looks past the end
+        self._slot[i] = -1
+        self._directive_set(i, L, mask, label)
+
+    def _directive_set(self, i: int, L: int, mask: np.ndarray, label: str) -> None:
+        """Humanoid i follows an L-step directive under `mask` from its step 0."""
         self.mask[i] = mask
         self.length[i] = L
         self.t[i] = 0
@@ -170,10 +194,14 @@ class MHCEnv:
     def _reset_ids(self, ids: np.ndarray) -> None:
         qpos = np.zeros((len(ids), self.model.nq))
         qvel = np.zeros((len(ids), self.model.nv))
-        self.bank.refresh(int(self.rng.binomial(len(ids), self.cfg.bank_refresh)))
+        self.bank.refresh(int(self.rng.binomial(len(ids), self.cfg.bank_refresh)), self._release_slot)
         for k, i in enumerate(ids):
-            start = self.bank.draw(self.rng, self.cfg.episode, out=self.values[i, :self.max_len])
-            self._directive_written(i, self.max_len, start.mask, start.label)
+            start = self.bank.draw(self.rng, self.cfg.episode, out=self.values[i, :self.max_len], lazy=True)
+            if start.values is None:
+                self._slot[i], self._placement[i], self._written[i] = start.slot, start.placement, 0
+                self._directive_set(i, self.max_len, start.mask, start.label)
+            else:
+                self._directive_written(i, self.max_len, start.mask, start.label)
             qpos[k], qvel[k] = start.qpos0, start.qvel0
             self.grace[i] = 0
             if self.fallen_pool is not None and self.rng.random() < self.cfg.fallen_init_prob:
@@ -181,6 +209,18 @@ class MHCEnv:
                 self.grace[i] = self.cfg.getup_grace_steps
         self._start_at(ids, qpos, qvel)
         self.episode_return[ids] = 0
+        self._place_rows(self.t + self._lookahead)
+
+    def _place_rows(self, upto: np.ndarray) -> None:
+        """Place every lazily drawn episode's rows up to (not including) upto[i]."""
+        place_rows(self.values, self.bank.table, self._slot, self._placement, self.mask, self._written, upto)
+
+    def _release_slot(self, slot: int) -> None:
+        """The bank is about to renew entry `slot`: the episodes showing it get all their rows now."""
+        users = self._slot == slot
+        if users.any():
+            self._place_rows(np.where(users, self.values.shape[1], 0))
+            self._slot[users] = -1
 
     def place(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray) -> None:
         """Put humanoids in given states (the executor's reset)."""
@@ -201,17 +241,16 @@ class MHCEnv:
 
     def _observe(self, s: BodyState, ids: np.ndarray) -> np.ndarray:
         """Observations of humanoids `ids`, whose rows `s` holds, written into one float32 array."""
-        n, k = len(ids), len(self._window)
+        n = len(ids)
         obs = np.empty((n, self.cfg.obs_size), np.float32)
         proprioception(s, obs[:, :PROPRIO_SIZE])
-        rows = self.values[ids[:, None], self.t[ids, None] + self._window]
-        mask = self.mask[ids]
-        directive_window(rows, mask, s, obs[:, PROPRIO_SIZE:-OBS_STEP].reshape(n, k, OBS_STEP))
-        obs[:, -OBS_STEP:] = mask[:, OBS_INDEX]
+        directive_window(self.values, ids, self.t, self._window, self.mask, s, obs, PROPRIO_SIZE)
+        obs[:, -OBS_STEP:] = self.mask[ids][:, OBS_INDEX]
         return obs
 
     def reference(self, offset: int = 0) -> np.ndarray:
-        """Directive rows at each humanoid's t + offset, (N, D) world frame."""
+        """Directive rows at each humanoid's t + offset, (N, D) world frame (of a drawn episode,
+        rows up to t + max(window) + 1 are in place)."""
         return self.values[np.arange(self.n), self.t + offset]
 
     def is_fallen(self, s: BodyState) -> np.ndarray:
@@ -220,20 +259,11 @@ class MHCEnv:
 
     def drifted(self, s: BodyState, ref: np.ndarray) -> np.ndarray:
         """Whether each humanoid is further from its directive's given positions than allowed."""
-        sl = LAYOUT.slices
-        ref = np.asarray(ref, np.float64)  # exact, and same-type arithmetic is faster
-        given = per_body_all(self.mask[:, sl["global_pos"]])
-        d = np.sqrt(per_body_sum((s.body_pos.reshape(self.n, -1) - ref[:, sl["global_pos"]]) ** 2))
-        n_given = given.sum(1)
-        body_err = (d * given).sum(1) / np.maximum(n_given, 1)
-        root_err = np.sqrt(((s.body_pos[:, 0, :2] - ref[:, sl["root_xy"]]) ** 2).sum(-1))
-        root_given = self.mask[:, sl["root_xy"]].all(1)
-        drift = np.where(n_given > 0, body_err > self.cfg.max_body_error, root_given & (root_err > self.cfg.max_root_error))
-        if self.cfg.max_path_error is not None:
-            velocity_only = (n_given == 0) & ~root_given & self.mask[:, sl["root_linvel"]][:, :2].all(1)
-            path_err = np.sqrt(((s.body_pos[:, 0, :2] - self.path_xy) ** 2).sum(-1))
-            drift |= velocity_only & (path_err > self.cfg.max_path_error)
-        return drift
+        out = np.empty(self.n, bool)
+        max_path = -1.0 if self.cfg.max_path_error is None else self.cfg.max_path_error
+        kernels.drifted_into(out, s.body_pos, ref, self.mask, self.path_xy, _DRIFT_FIELDS, self.cfg.max_body_error,
+                             self.cfg.max_root_error, max_path)
+        return out
 
     # -- step ------------------------------------------------------------------------------
     def step(self, actions: np.ndarray) -> StepOutput:
@@ -276,12 +306,11 @@ class MHCEnv:
         self.episode_return += reward
 
         obs = self._observe(s, np.arange(self.n))
-        final_obs = obs
+        ids = np.flatnonzero(terminated | truncated)
+        final_obs = obs[ids]
         info = {"track": track, "terms": terms, "energy": energy, "fallen": fallen, "blowups": self.blowups,
                 "pre_reset_state": s}  # the BodyState before any auto-reset (style reward)
-        done = terminated | truncated
-        if self.cfg.auto_reset and done.any():
-            ids = np.flatnonzero(done)
+        if self.cfg.auto_reset and len(ids):
             info["episode_return"] = self.episode_return[ids].copy()
             info["episode_length"] = self.t[ids].copy()
             info["episode_terminated"] = terminated[ids].copy()
@@ -289,6 +318,6 @@ class MHCEnv:
             # Only the reset rows changed: read and observe those alone.
             fresh = self.physics.read(ids)
             self.state = s.with_rows(ids, fresh)
-            obs = obs.copy()
             obs[ids] = self._observe(fresh, ids)
+        self._place_rows(self.t + self._lookahead)  # what the next step reads
         return StepOutput(obs, reward.astype(np.float32), terminated, truncated, final_obs, info)

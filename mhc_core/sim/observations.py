@@ -1,18 +1,16 @@
 """Observations: proprioception in the heading frame, and the directive window expressed
 relative to the simulated character (so the input is translation- and yaw-invariant).
 
-Both are written straight into one float32 observation row per humanoid: gathering the
-world-frame vectors into one array and turning them about the vertical in one call (R.turn_xy)
-replaces ~60 small numpy calls per step (quaternion products, per-field rotations, concatenations).
+Both are written straight into one float32 observation row per humanoid by compiled kernels
+(mhc_core.kernels): one pass per humanoid instead of ~60 numpy calls a step.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from mhc_core import rotations as R
+from mhc_core import kernels
 from mhc_core.directives.layout import LAYOUT, OBS_INDEX
 from mhc_core.sim.physics import BodyState
-from mhc_core.skeleton import N_BODIES
 
 N_VECTORS = 2 + 16 + 17 * 2 + 17 + 17  # root 6D, local positions, body 6D, linear and angular velocities
 PROPRIO_SIZE = 1 + 3 * N_VECTORS  # 259
@@ -37,9 +35,15 @@ def _obs_slice(sl: slice) -> slice:
 
 
 _OBS_ROOT_VECS, _OBS_FRAME_FREE, _OBS_GLOBAL = (_obs_slice(x) for x in (_ROOT_VECS, _FRAME_FREE, _GLOBAL))
-assert _SL["root_z"].start == 2 and _ROOT_VECS.stop - _ROOT_VECS.start == 15
-assert _OBS_ROOT_VECS.stop - _OBS_ROOT_VECS.start + _OBS_FRAME_FREE.stop - _OBS_FRAME_FREE.start \
-    + _OBS_GLOBAL.stop - _OBS_GLOBAL.start == OBS_STEP  # the three blocks are the whole view
+# The kernel's layout of a step: the 15 root numbers, the frame-free block, the global positions.
+assert _SL["root_xy"].start == 0 and _SL["root_z"].start == 2 and _ROOT_VECS.stop == 15
+assert _OBS_ROOT_VECS == slice(0, 15) and _OBS_FRAME_FREE.start == 15 and _OBS_GLOBAL.start == _OBS_FRAME_FREE.stop
+assert _OBS_GLOBAL.stop == OBS_STEP and _GLOBAL.stop == LAYOUT.size  # the three blocks are the whole view
+
+
+def _heading_parts(s: BodyState) -> tuple[np.ndarray, np.ndarray]:
+    turn = s.heading_turn
+    return np.ascontiguousarray(turn.real), np.ascontiguousarray(turn.imag)
 
 
 def proprioception(s: BodyState, out: np.ndarray | None = None) -> np.ndarray:
@@ -47,34 +51,20 @@ def proprioception(s: BodyState, out: np.ndarray | None = None) -> np.ndarray:
     6D orientations, body linear and angular velocities, all in the heading frame."""
     n = len(s.qpos)
     out = np.empty((n, PROPRIO_SIZE), np.float32) if out is None else out
-    cols = s.body_mat.transpose(0, 1, 3, 2)[:, :, :2]  # (N, 17, 2, 3): each body's first two columns
-    v = np.empty((n, N_VECTORS, 3))
-    v[:, :2] = cols[:, 0]
-    v[:, 2:18] = s.body_pos[:, 1:] - s.body_pos[:, :1]
-    v[:, 18:52] = cols.reshape(n, 34, 3)
-    v[:, 52:69] = s.body_linvel
-    v[:, 69:] = s.body_angvel
-    out[:, 0] = s.body_pos[:, 0, 2]
-    out[:, 1:] = R.turn_xy(v, s.heading_turn[:, None]).reshape(n, -1)
+    kernels.proprioception_into(out, s.body_pos, s.body_mat, s.body_linvel, s.body_angvel, *_heading_parts(s))
     return out
 
 
-def directive_window(rows: np.ndarray, mask: np.ndarray, s: BodyState, out: np.ndarray | None = None) -> np.ndarray:
-    """Directive rows (N, K, D) in the character's frame, restricted to OBS_INDEX -> (N, K, OBS_STEP)
-    float32: positions relative to its root, world vectors turned by minus its heading; masked
-    dimensions are zero. The rows hold zeros where masked (a Directive's values do), so only the
-    root-relative positions need the mask."""
-    n, k, _ = rows.shape
-    out = np.empty((n, k, OBS_STEP), np.float32) if out is None else out
-    turn = s.heading_turn[:, None, None]
-    root = s.body_pos[:, 0]
-    vec = rows[..., _ROOT_VECS].reshape(n, k, 5, 3).astype(np.float64)
-    vec[:, :, 0, :2] -= root[:, None, :2]  # the root position's height stays absolute
-    vec[:, :, 0, :2] *= mask[:, None, _SL["root_xy"]]
-    out[..., _OBS_ROOT_VECS] = R.turn_xy(vec, turn).reshape(n, k, -1)
-    out[..., _OBS_FRAME_FREE] = rows[..., _FRAME_FREE]
-    g = rows[..., _GLOBAL].astype(np.float64)
-    g -= np.tile(root, N_BODIES)[:, None]  # tiled: a broadcast over an axis of 3 is 4x slower
-    g *= mask[:, None, _GLOBAL]
-    out[..., _OBS_GLOBAL] = R.turn_xy(g.reshape(n, k, N_BODIES, 3), turn).reshape(n, k, -1)
-    return out
+def directive_window(values: np.ndarray, ids: np.ndarray, t: np.ndarray, window: np.ndarray, mask: np.ndarray,
+                     s: BodyState, obs: np.ndarray, col: int) -> np.ndarray:
+    """Humanoid ids[r]'s directive rows values[ids[r], t[ids[r]] + window] in the character's
+    frame (s's row r), restricted to OBS_INDEX, written into observation rows obs (n, W) float32
+    from column col, OBS_STEP numbers per step: positions relative to its root, world vectors
+    turned by minus its heading; masked dimensions are zero. The rows hold zeros where masked (a
+    Directive's values do), so only the root-relative positions need the mask. values (N, T, D),
+    t (N,), mask (N, D): all humanoids'."""
+    assert obs.flags.c_contiguous and obs.dtype == np.float32 and obs.shape[1] >= col + len(window) * OBS_STEP
+    kernels.directive_window_into(obs, col, OBS_STEP, values, ids, t, window, mask,
+                                  np.ascontiguousarray(s.body_pos[:, 0]), *_heading_parts(s), _FRAME_FREE.start,
+                                  _FRAME_FREE.stop, _GLOBAL.start)
+    return obs

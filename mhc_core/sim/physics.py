@@ -6,18 +6,35 @@ of the last substep (one physics substep old, which only velocities tolerate).
 """
 from __future__ import annotations
 
+import ctypes
 from dataclasses import dataclass, fields
 from functools import cached_property
+from pathlib import Path
 
 import mujoco
 import numpy as np
 from mujoco import rollout
 
+from mhc_core import kernels
 from mhc_core import rotations as R
 from mhc_core.sim.character import PhysicsConfig, SensorLayout, sensor_layout
 
 STATE_SPEC = mujoco.mjtState.mjSTATE_FULLPHYSICS
 BLOWUP_QVEL = 1e3  # rad/s or m/s: anything beyond is a diverged simulation
+
+
+def _mj_kinematics():
+    """MuJoCo's mj_kinematics from the library the bindings load, for compiled loops
+    (kernels.kinematics_into): a Python loop over 128 humanoids cost as much as the kinematics."""
+    libs = sorted(Path(mujoco.__file__).parent.glob("libmujoco.so*"))
+    if not libs:
+        raise ImportError(f"no libmujoco.so* beside {mujoco.__file__}: the mujoco wheel's shared library is needed")
+    fn = ctypes.CDLL(str(libs[-1])).mj_kinematics
+    fn.argtypes, fn.restype = [ctypes.c_size_t, ctypes.c_size_t], None
+    return fn
+
+
+_MJ_KINEMATICS = _mj_kinematics()
 
 
 @dataclass
@@ -68,8 +85,8 @@ class BatchedPhysics:
         self.layout: SensorLayout = sensor_layout()
         self._datas = [mujoco.MjData(model) for _ in range(self.nthread)]
         self._kin = mujoco.MjData(model)
-        # Views into _kin's buffers, made once: each attribute access builds a new array (~0.3 us).
-        self._kin_io = (self._kin.qpos, self._kin.xpos[1:], self._kin.xquat[1:], self._kin.xmat[1:])
+        # Views of _kin's buffers, for the compiled kinematics loop (bodies from 1: 0 is the world)
+        self._kin_io = (self._kin.qpos, self._kin.xpos, self._kin.xquat, self._kin.xmat)
         self._rollout = rollout.Rollout(nthread=self.nthread) if self.nthread > 1 else None
         self.state = np.zeros((n, self.nstate))
         # skip_checks: our shapes are fixed, so the wrapper's checks (80 us a call) and allocations go
@@ -134,13 +151,8 @@ class BatchedPhysics:
         quat = np.empty((n, 17, 4))
         mat = np.empty((n, 17, 9))
         qpos = self.state[ids, self._qpos]
-        d_qpos, d_xpos, d_xquat, d_xmat = self._kin_io
-        for k in range(n):
-            d_qpos[:] = qpos[k]
-            mujoco.mj_kinematics(self.model, self._kin)
-            pos[k] = d_xpos
-            quat[k] = d_xquat
-            mat[k] = d_xmat
+        kernels.kinematics_into(_MJ_KINEMATICS, self.model._address, self._kin._address, qpos, *self._kin_io, pos, quat,
+                                mat)
         s = self._sensors[ids]
         return BodyState(
             qpos=qpos, qvel=self.state[ids, self._qvel], body_pos=pos, body_rot=R.from_wxyz(quat),
