@@ -297,3 +297,23 @@ def kinematics_into(mj_kinematics, model, data, qpos, d_qpos, d_xpos, d_xquat, d
                 quat[k, b, c] = d_xquat[b + 1, c]
             for c in range(9):
                 mat[k, b, c] = d_xmat[b + 1, c]
+
+
+@numba.njit(**_JIT)
+def finish_step(out_state, out_sensors, state, sensors, qvel_start, qvel_stop, max_qvel, min_advance, bad):
+    """After a rollout of n simulations: state[i] and sensors[i] become the last substep's rows of
+    out_state and out_sensors (n, substeps, ...), and bad[i] whether simulation i diverged: a
+    non-finite number, a velocity beyond max_qvel, or simulation time (state column 0) that moved
+    less than min_advance (MuJoCo resets a diverging simulation itself)."""
+    last = out_state.shape[1] - 1
+    for i in range(state.shape[0]):
+        t_before = state[i, 0]
+        b = False
+        for j in range(state.shape[1]):
+            x = out_state[i, last, j]
+            state[i, j] = x
+            if not np.isfinite(x) or (qvel_start <= j < qvel_stop and abs(x) > max_qvel):
+                b = True
+        for j in range(sensors.shape[1]):
+            sensors[i, j] = out_sensors[i, last, j]
+        bad[i] = b or state[i, 0] < t_before + min_advance

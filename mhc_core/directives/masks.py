@@ -1,6 +1,8 @@
 """Channel-level mask presets (the paper's Figure 4 and the public code's list) and joint-level masking."""
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from mhc_core.directives.layout import LAYOUT
@@ -50,4 +52,12 @@ def drop_joints(mask: np.ndarray, fraction: float, rng: np.random.Generator,
         raise ValueError(f"joint drop fraction must be in [0, 1], got {fraction}")
     n = int(round(fraction * len(BODY_NAMES)))
     dropped = rng.choice(len(BODY_NAMES), size=n, replace=False)
-    return mask & ~LAYOUT.body_mask(tuple(BODY_NAMES[i] for i in dropped), fields)
+    return mask & ~_per_body_masks(tuple(fields))[dropped].any(axis=0)
+
+
+@functools.cache
+def _per_body_masks(fields: tuple[str, ...]) -> np.ndarray:
+    """(bodies, D): each body's dimensions in `fields` (a reset's joint masking looked them up anew)."""
+    masks = np.stack([LAYOUT.body_mask((name,), fields) for name in BODY_NAMES])
+    masks.flags.writeable = False
+    return masks

@@ -107,7 +107,10 @@ class BatchedPhysics:
     def set_state(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray) -> None:
         d = self._kin
         for k, i in enumerate(ids):
-            mujoco.mj_resetData(self.model, d)
+            # What mj_resetData would give for what mj_forward reads here (it cleared all of MjData,
+            # a third of this loop): nothing else of it is ever set
+            d.time = 0.0
+            d.qacc_warmstart[:] = 0.0
             d.qpos[:] = qpos[k]
             d.qvel[:] = qvel[k]
             d.ctrl[:] = qpos[k][7:]
@@ -126,21 +129,17 @@ class BatchedPhysics:
     # -- stepping --------------------------------------------------------------------------
     def step(self, ctrl: np.ndarray) -> np.ndarray:
         """Hold PD targets `ctrl` (N, nu) for the configured substeps. Returns a bool (N,) of blow-ups."""
-        t_before = self.state[:, 0].copy()
         ctrl = np.ascontiguousarray(np.broadcast_to(ctrl[:, None, :], (self.n, self.cfg.substeps, self.model.nu)),
                                     dtype=np.float64)
         if self._rollout is not None:
-            states, sensors = self._rollout.rollout(self._models, self._datas, self.state, ctrl, nstep=self.cfg.substeps,
-                                                    skip_checks=True, state=self._out_state, sensordata=self._out_sensors)
+            self._rollout.rollout(self._models, self._datas, self.state, ctrl, nstep=self.cfg.substeps, skip_checks=True,
+                                  state=self._out_state, sensordata=self._out_sensors)
         else:
-            states, sensors = rollout.rollout(self._models, self._datas, self.state, ctrl, nstep=self.cfg.substeps,
-                                              skip_checks=True, state=self._out_state, sensordata=self._out_sensors)
-        self.state = states[:, -1].copy()
-        self._sensors = sensors[:, -1].copy()
-        bad = ~np.isfinite(self.state).all(axis=1) | (np.abs(self.qvel).max(axis=1) > BLOWUP_QVEL)
-        # MuJoCo resets a diverging simulation itself (warning 'Nan, Inf or huge value in QACC'),
-        # which shows as simulation time that did not advance.
-        bad |= self.state[:, 0] < t_before + 0.5 * self.cfg.control_dt
+            rollout.rollout(self._models, self._datas, self.state, ctrl, nstep=self.cfg.substeps, skip_checks=True,
+                            state=self._out_state, sensordata=self._out_sensors)
+        bad = np.empty(self.n, bool)
+        kernels.finish_step(self._out_state, self._out_sensors, self.state, self._sensors, self._qvel.start,
+                            self._qvel.stop, BLOWUP_QVEL, 0.5 * self.cfg.control_dt, bad)
         return bad
 
     def read(self, ids: np.ndarray | None = None) -> BodyState:
