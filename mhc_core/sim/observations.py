@@ -41,17 +41,12 @@ assert _OBS_ROOT_VECS == slice(0, 15) and _OBS_FRAME_FREE.start == 15 and _OBS_G
 assert _OBS_GLOBAL.stop == OBS_STEP and _GLOBAL.stop == LAYOUT.size  # the three blocks are the whole view
 
 
-def _heading_parts(s: BodyState) -> tuple[np.ndarray, np.ndarray]:
-    turn = s.heading_turn
-    return np.ascontiguousarray(turn.real), np.ascontiguousarray(turn.imag)
-
-
 def proprioception(s: BodyState, out: np.ndarray | None = None) -> np.ndarray:
     """(N, 259) float32: root height, then root 6D orientation, root-relative body positions, body
     6D orientations, body linear and angular velocities, all in the heading frame."""
     n = len(s.qpos)
     out = np.empty((n, PROPRIO_SIZE), np.float32) if out is None else out
-    kernels.proprioception_into(out, s.body_pos, s.body_mat, s.body_linvel, s.body_angvel, *_heading_parts(s))
+    kernels.proprioception_into(out, s.body_pos, s.body_mat, s.body_linvel, s.body_angvel, *s.heading_cos_sin)
     return out
 
 
@@ -65,6 +60,6 @@ def directive_window(values: np.ndarray, ids: np.ndarray, t: np.ndarray, window:
     t (N,), mask (N, D): all humanoids'."""
     assert obs.flags.c_contiguous and obs.dtype == np.float32 and obs.shape[1] >= col + len(window) * OBS_STEP
     kernels.directive_window_into(obs, col, OBS_STEP, values, ids, t, window, mask,
-                                  np.ascontiguousarray(s.body_pos[:, 0]), *_heading_parts(s), _FRAME_FREE.start,
+                                  np.ascontiguousarray(s.body_pos[:, 0]), *s.heading_cos_sin, _FRAME_FREE.start,
                                   _FRAME_FREE.stop, _GLOBAL.start)
     return obs

@@ -64,6 +64,13 @@ class BodyState:
         return R.yaw_turn(-np.arctan2(fwd[:, 1], fwd[:, 0]))
 
     @cached_property
+    def heading_cos_sin(self) -> tuple[np.ndarray, np.ndarray]:
+        """heading_turn as two contiguous float64 arrays (real, imaginary parts), as the compiled
+        kernels take it."""
+        turn = self.heading_turn
+        return np.ascontiguousarray(turn.real), np.ascontiguousarray(turn.imag)
+
+    @cached_property
     def local_pos(self) -> np.ndarray:
         """(N, 17, 3) body positions relative to the root, in its heading frame (q^l)."""
         return R.turn_xy(self.body_pos - self.body_pos[:, :1], self.heading_turn[:, None])

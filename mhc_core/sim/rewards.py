@@ -57,9 +57,8 @@ def _error_arrays(s: BodyState, ref: np.ndarray, mask: np.ndarray) -> tuple[np.n
     """(N, terms) squared errors and whether each term is given, terms in CASCADE order."""
     n = len(ref)
     err, given = np.empty((n, len(CASCADE))), np.empty((n, len(CASCADE)), bool)
-    turn = s.heading_turn
-    kernels.tracking_errors_into(err, given, s.body_pos, s.body_mat, s.qpos, s.qvel, np.ascontiguousarray(turn.real),
-                                 np.ascontiguousarray(turn.imag), ref, mask, _KERNEL_FIELDS)
+    kernels.tracking_errors_into(err, given, s.body_pos, s.body_mat, s.qpos, s.qvel, *s.heading_cos_sin, ref, mask,
+                                 _KERNEL_FIELDS)
     return err, given
 
 
