@@ -1,4 +1,5 @@
-"""Compiled per-step kernels: observations, tracking errors and a reset's directive placement.
+"""Compiled per-step kernels: observations, tracking errors, the drift check, directive
+placement, the physics step's last-substep copy and divergence check, and the kinematics readout.
 
 At 128 humanoids numpy spends most of these steps in call overhead and temporaries (~60 calls a
 step over arrays of a few hundred numbers per humanoid); one pass per humanoid in compiled code
