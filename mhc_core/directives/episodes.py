@@ -178,7 +178,7 @@ class DirectiveBank:
             write_commands(source, command_sequence(rng, js, len(source), d.fps, start_heading, episode_cfg.stand_height))
             mask, label = sample_mask(rng, episode_cfg, js.masks)
             label = "joystick:" + label
-            lazy, slot = False, -1
+            lazy = False  # its rows are not the bank entry's
         else:
             mask, label = sample_mask(rng, episode_cfg)
         pivot = d.values[0, LAYOUT.slices["root_xy"]].astype(np.float64)

@@ -45,12 +45,11 @@ class RewardConfig:
 _TERMS = tuple(term for term, *_ in CASCADE)
 _K = np.array([k for _, _, k, _ in CASCADE])
 _THRESHOLD = np.array([th for *_, th in CASCADE])
-# The kernel computes the terms in this order, from these fields' first columns.
-_KERNEL_TERMS = ("height", "facing", "root_vel", "root_angvel", "root_xy", "dof", "local_pos", "global_pos")
+# The kernel computes one term per field in CASCADE's order, reading these fields' first columns.
 _KERNEL_FIELDS = np.array([LAYOUT.slices[f].start for f in ("root_xy", "root_z", "root_rot", "root_linvel",
                                                                 "root_angvel", "dof", "local_pos", "global_pos")])
-assert _TERMS == _KERNEL_TERMS and [f for _, f, _, _ in CASCADE] == [
-    "root_z", "root_rot", "root_linvel", "root_angvel", "root_xy", "dof", "local_pos", "global_pos"]
+assert [f for _, f, _, _ in CASCADE] == ["root_z", "root_rot", "root_linvel", "root_angvel", "root_xy", "dof",
+                                          "local_pos", "global_pos"]
 
 
 def _error_arrays(s: BodyState, ref: np.ndarray, mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
