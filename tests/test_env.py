@@ -54,8 +54,11 @@ def test_termination_fires_on_a_fall(lib):
                  library=lib)
     d = hold_directive(lib, "Idle_Ready", 0, 301)
     env.set_directive(0, d)
-    q, v = env.fallen_pool.sample(np.random.default_rng(0), (0.0, 0.0))  # lying on the ground
-    env.place([0], q[None], v[None])
+    # The pool's flattest pose: the pool is simulated on each machine, and some of its poses roll
+    # about under the PD targets (a random one fired 7 steps late on an AVX2 EPYC)
+    pool = env.fallen_pool
+    i = int(np.argmin(pool.qpos[:, 2]))
+    env.place([0], pool.qpos[i][None], pool.qvel[i][None])
     fired = [env.step(np.zeros((1, 31))).terminated[0] for _ in range(30)]
     assert any(fired) and fired.index(True) == env.cfg.max_fallen_steps
     env.close()
