@@ -148,6 +148,7 @@ def test_inference_without_autograd_gives_the_training_paths_numbers_after_every
 
     torch.manual_seed(0)
     model = ActorCritic(300, 5, NetworkConfig(encoder=(32,), embedding=8, actor=(32, 16), critic=(32, 16)))
+    model.actor.bf16 = model.critic.bf16 = True  # the bf16 path, also on a CPU that emulates it
     for p in model.parameters():
         p.data.normal_(0, 0.1)
     obs = torch.randn(16, 300)
@@ -166,3 +167,18 @@ def test_inference_without_autograd_gives_the_training_paths_numbers_after_every
         opt.zero_grad()
         (model.act_mean(obs).pow(2).mean() + model.value(obs).pow(2).mean()).backward()
         opt.step()
+
+
+def test_bf16_runs_only_where_the_cpu_has_bf16_units(monkeypatch):
+    """Emulated bf16 is 7x slower than fp32 (networks.native_bf16): without the units, fp32."""
+    from mhc_core.training import networks, style
+    from mhc_core.training.networks import ActorCritic, NetworkConfig
+
+    small = NetworkConfig(encoder=(16,), embedding=4, actor=(16,), critic=(16,))
+    for native in (False, True):
+        monkeypatch.setattr(networks, "native_bf16", lambda native=native: native)
+        monkeypatch.setattr(style, "native_bf16", lambda native=native: native)
+        model = ActorCritic(300, 5, small)
+        assert model.actor.bf16 is native and model.critic.bf16 is native
+        assert style.PartDiscriminator(8, (4,), bf16=True).bf16 is native
+        assert ActorCritic(300, 5, dataclasses.replace(small, bf16=False)).actor.bf16 is False

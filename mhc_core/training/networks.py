@@ -1,6 +1,7 @@
 """The MHC policy: an encoder over the masked directive window (+ its mask) to a 64-d embedding,
-joined with proprioception; actor and critic MLPs. Hidden layers may run in bf16 (the CPU's AMX
-units); output layers stay fp32, and rollout and update use the same path so PPO ratios agree."""
+joined with proprioception; actor and critic MLPs. Hidden layers may run in bf16 where the CPU has
+bf16 matrix units (native_bf16); output layers stay fp32, and rollout and update use the same path
+so PPO ratios agree."""
 from __future__ import annotations
 
 import copy
@@ -20,7 +21,15 @@ class NetworkConfig:
     actor: tuple[int, ...] = (512, 256)
     critic: tuple[int, ...] = (512, 256)
     log_std: float = -2.0  # fixed exploration noise (the paper fixes it too, at -2.9)
-    bf16: bool = True
+    bf16: bool = True  # hidden layers in bf16, where native_bf16() (else fp32)
+
+
+def native_bf16() -> bool:
+    """Whether this CPU multiplies bf16 matrices in hardware (AMX or AVX512-BF16). Elsewhere torch
+    emulates them: on a 2-core AVX2 EPYC a 128-humanoid actor step took 31.6 ms in bf16 against
+    4.4 ms in fp32, and a training minibatch's forward and backward 1.39 s against 0.14 s."""
+    cpu = torch.cpu
+    return any(getattr(cpu, probe, lambda: False)() for probe in ("_is_amx_tile_supported", "_is_avx512_bf16_supported"))
 
 
 def mlp(sizes: list[int]) -> nn.Sequential:
@@ -62,7 +71,7 @@ class Tower(nn.Module):
         self.encoder = nn.Sequential(mlp([directive_size, *cfg.encoder]), nn.Linear(cfg.encoder[-1], cfg.embedding))
         self.body = mlp([PROPRIO_SIZE + cfg.embedding, *hidden])
         self.head = nn.Linear(hidden[-1], out)
-        self.bf16 = cfg.bf16
+        self.bf16 = cfg.bf16 and native_bf16()
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
         if self.bf16 and not torch.is_grad_enabled():

@@ -34,6 +34,7 @@ from mhc_core.motion.features import MotionFeatures, heading_inverse, to_heading
 from mhc_core.motion.kinematics import dof_to_local_rot
 from mhc_core.skeleton import (BODY_GROUPS, BODY_NAMES, DOF_SLICES, JOINT_BODIES, JOINT_BODY_IDS, KEY_BODIES,
                                LOWER_BODY, body_ids)
+from mhc_core.training.networks import native_bf16
 
 
 @dataclass(frozen=True)
@@ -51,7 +52,7 @@ class StyleConfig:
     batch: int = 1024  # policy windows per minibatch (as many reference windows)
     updates_per_iter: int = 1  # passes over the iteration's new policy windows
     reward_scale: float = 1.0
-    bf16: bool = True  # hidden layers under bf16 autocast (output layer fp32), as networks.Tower
+    bf16: bool = True  # hidden layers under bf16 autocast (output layer fp32) where native, as networks.Tower
 
 
 # -- per-frame features -------------------------------------------------------------------------
@@ -237,7 +238,7 @@ class PartDiscriminator(nn.Module):
             a = b
         self.body = nn.Sequential(*layers)
         self.head = nn.Linear(a, 1)
-        self.bf16 = bf16
+        self.bf16 = bf16 and native_bf16()
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         ctx = torch.autocast("cpu", dtype=torch.bfloat16) if self.bf16 else nullcontext()
