@@ -27,11 +27,11 @@ def _rate(fn, n_envs: int, steps: int) -> tuple[float, float]:
 
 
 def bench_env(cfg: EnvConfig = EnvConfig(), steps: int = 200, seed: int = 0, net: NetworkConfig = NetworkConfig(),
-              torch_threads: int = 1, repeats: int = 3) -> dict:
+              torch_threads: int = 2, repeats: int = 3) -> dict:
     """(a), (b), (c) measured `repeats` times in turn, each figure the median: on a machine whose
     physics rate alone moved 10.4k-15.5k steps/s within a day, interleaving keeps the ratios
-    comparing like with like. Torch gets one thread, as in a training rollout (run.rollout_torch_threads:
-    with 2, (c) fell from 0.56 to 0.51 of physics, its OpenMP workers spinning beside MuJoCo's)."""
+    comparing like with like. Torch gets as many threads as a training rollout
+    (run.rollout_torch_threads), its OpenMP workers sleeping between calls (mhc_core/__init__.py)."""
     torch.set_num_threads(torch_threads)
     env = MHCEnv(dataclasses.replace(cfg, seed=seed))
     rng = np.random.default_rng(seed)
@@ -64,7 +64,8 @@ def bench_env(cfg: EnvConfig = EnvConfig(), steps: int = 200, seed: int = 0, net
     def median(f) -> float:
         return float(np.median([f(r) for r in runs]))
 
-    out = {"n_envs": n, "substeps": cfg.physics.substeps, "repeats": len(runs)}
+    out = {"n_envs": n, "substeps": cfg.physics.substeps, "repeats": len(runs), "torch_threads": torch_threads,
+           "actor_bf16": model.actor.bf16}  # bf16 only on a CPU with bf16 units (networks.native_bf16)
     out.update({f"{k}_steps_per_s": round(median(lambda r, k=k: r[k][0])) for k in ("physics", "env", "policy")})
     out.update({f"{k}_over_physics": round(median(lambda r, k=k: r[k][0] / r["physics"][0]), 3) for k in ("env", "policy")})
     out.update({f"{k}_main_us": round(median(lambda r, k=k: r[k][1]), 2) for k in ("physics", "env", "policy")})
