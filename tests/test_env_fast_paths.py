@@ -12,7 +12,9 @@ from mhc_core.directives.episodes import EpisodeConfig
 from mhc_core.directives.layout import LAYOUT, OBS_INDEX
 from mhc_core.directives.masks import PRESETS
 from mhc_core.motion.features import to_heading_frame
+from mhc_core.sim.character import PhysicsConfig, build_model, build_spec
 from mhc_core.sim.env import EnvConfig, MHCEnv
+from mhc_core.sim.physics import BatchedPhysics
 from mhc_core.sim.rewards import CASCADE, tracking_errors, tracking_reward
 
 ATOL = 1e-5
@@ -220,3 +222,39 @@ def test_the_env_benchmark_reports_every_figure_the_issue_names():
         assert key in r
     assert r["n_envs"] == 4 and r["repeats"] == 2 and r["substeps"] >= 1
     assert r["physics_steps_per_s"] > 0 and 0 < r["env_over_physics"] and 0 < r["policy_over_physics"]
+
+
+def test_the_readout_skeleton_poses_bodies_as_the_full_model_does():
+    """The readout's kinematics run on the character without geoms or sites: the same body poses,
+    bit for bit, over random poses far outside the data's."""
+    cfg = PhysicsConfig()
+    full = build_model(cfg)
+    phys = BatchedPhysics(full, 4, cfg, nthread=1)
+    assert phys._skeleton.ngeom == 0 and phys._skeleton.nsite == 0  # the stripped model is in use
+    rng = np.random.default_rng(3)
+    d = mujoco.MjData(full)
+    for _ in range(5):
+        qpos = np.tile(full.qpos0, (4, 1))
+        qpos[:, :3] += rng.normal(0, 2, (4, 3))
+        quat = rng.normal(size=(4, 4))
+        qpos[:, 3:7] = quat / np.linalg.norm(quat, axis=1, keepdims=True)
+        qpos[:, 7:] += rng.uniform(-3, 3, (4, full.nq - 7))
+        phys.set_state(np.arange(4), qpos, np.zeros((4, full.nv)))
+        s = phys.read()
+        for i in range(4):
+            d.qpos[:] = qpos[i]
+            mujoco.mj_kinematics(full, d)
+            np.testing.assert_array_equal(s.body_pos[i], d.xpos[1:])
+            np.testing.assert_array_equal(s.body_rot[i], R.from_wxyz(d.xquat[1:]))
+            np.testing.assert_array_equal(s.body_mat[i], d.xmat[1:].reshape(-1, 3, 3))
+    phys.close()
+
+
+def test_a_model_other_than_the_character_is_read_with_itself():
+    cfg = PhysicsConfig()
+    spec = build_spec(cfg)
+    spec.body("pelvis").pos = [0.0, 0.0, 2.0]  # not cfg's character any more
+    model = spec.compile()
+    phys = BatchedPhysics(model, 2, cfg, nthread=1)
+    assert phys._skeleton is model
+    phys.close()

@@ -128,6 +128,24 @@ def build_model(cfg: PhysicsConfig = PhysicsConfig()) -> mujoco.MjModel:
     return model
 
 
+@lru_cache(maxsize=4)
+def build_skeleton_model(cfg: PhysicsConfig = PhysicsConfig()) -> mujoco.MjModel:
+    """build_model(cfg)'s bodies and joints alone (no geoms, sites, actuators or sensors), for the
+    readout's kinematics pass: mj_kinematics places geoms and sites too, a quarter of its time, and
+    body poses depend on none of them (the same numbers bit for bit: tests/test_env_fast_paths.py).
+    Inertias are copied from the full model, which infers them from the geoms."""
+    full = build_model(cfg)
+    spec = build_spec(cfg)
+    for b in spec.bodies[1:]:
+        i = mujoco.mj_name2id(full, mujoco.mjtObj.mjOBJ_BODY, b.name)
+        b.explicitinertial = True
+        b.mass, b.inertia, b.ipos, b.iquat = full.body_mass[i], full.body_inertia[i], full.body_ipos[i], full.body_iquat[i]
+    for kind in ("geoms", "sites", "actuators", "sensors", "cameras", "lights"):
+        for element in list(getattr(spec, kind)):
+            spec.delete(element)
+    return spec.compile()
+
+
 def joint_limits(model: mujoco.MjModel) -> np.ndarray:
     """(31, 2) hinge ranges in radians, in DoF order."""
     return np.array(model.jnt_range[1:], dtype=np.float64)

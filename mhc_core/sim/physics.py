@@ -17,7 +17,7 @@ from mujoco import rollout
 
 from mhc_core import kernels
 from mhc_core import rotations as R
-from mhc_core.sim.character import PhysicsConfig, SensorLayout, sensor_layout
+from mhc_core.sim.character import PhysicsConfig, SensorLayout, build_skeleton_model, sensor_layout
 
 STATE_SPEC = mujoco.mjtState.mjSTATE_FULLPHYSICS
 BLOWUP_QVEL = 1e3  # rad/s or m/s: anything beyond is a diverged simulation
@@ -35,6 +35,17 @@ def _mj_kinematics():
 
 
 _MJ_KINEMATICS = _mj_kinematics()
+
+
+def _skeleton_of(model: mujoco.MjModel, cfg: PhysicsConfig) -> mujoco.MjModel:
+    """The readout's model: cfg's skeleton alone when `model` is cfg's character (its body tree and
+    joints the same numbers), else `model` itself."""
+    skeleton = build_skeleton_model(cfg)
+    same = skeleton.nq == model.nq and skeleton.nbody == model.nbody and all(
+        np.array_equal(getattr(skeleton, k), getattr(model, k))
+        for k in ("body_parentid", "body_pos", "body_quat", "body_jntadr", "body_jntnum", "jnt_type", "jnt_qposadr",
+                  "jnt_axis", "jnt_pos", "qpos0"))
+    return skeleton if same else model
 
 
 @dataclass
@@ -91,9 +102,12 @@ class BatchedPhysics:
         self.nstate = mujoco.mj_stateSize(model, STATE_SPEC)
         self.layout: SensorLayout = sensor_layout()
         self._datas = [mujoco.MjData(model) for _ in range(self.nthread)]
-        self._kin = mujoco.MjData(model)
-        # Views of _kin's buffers, for the compiled kinematics loop (bodies from 1: 0 is the world)
-        self._kin_io = (self._kin.qpos, self._kin.xpos, self._kin.xquat, self._kin.xmat)
+        self._kin = mujoco.MjData(model)  # set_state's mj_forward
+        self._skeleton = _skeleton_of(model, cfg)
+        self._skeleton_data = mujoco.MjData(self._skeleton)
+        # Views of the readout's buffers, for the compiled kinematics loop (bodies from 1: 0 is the world)
+        d = self._skeleton_data
+        self._kin_io = (d.qpos, d.xpos, d.xquat, d.xmat)
         self._rollout = rollout.Rollout(nthread=self.nthread) if self.nthread > 1 else None
         self.state = np.zeros((n, self.nstate))
         # skip_checks: our shapes are fixed, so the wrapper's checks (80 us a call) and allocations go
@@ -157,8 +171,8 @@ class BatchedPhysics:
         quat = np.empty((n, 17, 4))
         mat = np.empty((n, 17, 9))
         qpos = self.state[ids, self._qpos]
-        kernels.kinematics_into(_MJ_KINEMATICS, self.model._address, self._kin._address, qpos, *self._kin_io, pos, quat,
-                                mat)
+        kernels.kinematics_into(_MJ_KINEMATICS, self._skeleton._address, self._skeleton_data._address, qpos,
+                                *self._kin_io, pos, quat, mat)
         s = self._sensors[ids]
         return BodyState(
             qpos=qpos, qvel=self.state[ids, self._qvel], body_pos=pos, body_rot=R.from_wxyz(quat),
