@@ -156,6 +156,31 @@ def place_rows(values, table, slots, placement, mask, written, upto, point_x, po
 
 
 @numba.njit(**_JIT)
+def turn_qpos_into(out, qpos, c, s, ch, sh, px, py, tx, ty):
+    """out (n, nq) = qpos with its root turned about the vertical through (px, py) by the yaw whose
+    cosine and sine are c, s (ch, sh: of half of it), then moved by (tx, ty); as
+    directive.transform_qpos's numpy version rounded it (a reset turned one row with ~20 calls)."""
+    for i in range(qpos.shape[0]):
+        for j in range(qpos.shape[1]):
+            out[i, j] = qpos[i, j]
+        x, y = qpos[i, 0] - px, qpos[i, 1] - py
+        out[i, 0] = c * x - s * y + px + tx
+        out[i, 1] = s * x + c * y + py + ty
+        w, qx, qy, qz = qpos[i, 3], qpos[i, 4], qpos[i, 5], qpos[i, 6]
+        out[i, 3], out[i, 4], out[i, 5], out[i, 6] = ch * w - sh * qz, ch * qx - sh * qy, ch * qy + sh * qx, ch * qz + sh * w
+
+
+@numba.njit(**_JIT)
+def turn_qvel_into(out, qvel, c, s):
+    """out (n, nv) = qvel with its world-frame root velocity turned (c, s: the yaw's cosine, sine)."""
+    for i in range(qvel.shape[0]):
+        for j in range(qvel.shape[1]):
+            out[i, j] = qvel[i, j]
+        x, y = qvel[i, 0], qvel[i, 1]
+        out[i, 0], out[i, 1] = c * x - s * y, s * x + c * y
+
+
+@numba.njit(**_JIT)
 def _rot6d_column(r6, a, b, c):
     """Gram-Schmidt of a 6D rotation (two columns) into its three columns a, b, c (written in place)."""
     na = np.sqrt(r6[0] * r6[0] + r6[1] * r6[1] + r6[2] * r6[2])

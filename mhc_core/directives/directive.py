@@ -174,24 +174,20 @@ def place_rows(values: np.ndarray, table: np.ndarray, slots: np.ndarray, places:
 
 def transform_qvel(qvel: np.ndarray, yaw: float) -> np.ndarray:
     """Only the world-frame root velocity turns; the free joint's angular velocity is body-frame."""
-    out = qvel.copy()
-    c, s = np.cos(yaw), np.sin(yaw)
-    out[:, 0], out[:, 1] = c * qvel[:, 0] - s * qvel[:, 1], s * qvel[:, 0] + c * qvel[:, 1]
+    qvel = np.asarray(qvel, np.float64)
+    out = np.empty_like(qvel)
+    kernels.turn_qvel_into(out, qvel, float(np.cos(yaw)), float(np.sin(yaw)))
     return out
 
 
 def transform_qpos(qpos: np.ndarray, yaw: float, pivot_xy, translation_xy) -> np.ndarray:
-    """The same in-plane transform for MuJoCo qpos rows (root position and wxyz orientation)."""
-    out = qpos.copy()
-    c, s = np.cos(yaw), np.sin(yaw)
-    px, py = pivot_xy[0], pivot_xy[1]
-    x, y = qpos[:, 0] - px, qpos[:, 1] - py
-    out[:, 0] = c * x - s * y + px + translation_xy[0]
-    out[:, 1] = s * x + c * y + py + translation_xy[1]
-    # the yaw quaternion (cos(yaw/2), 0, 0, sin(yaw/2)) times each orientation, written out
-    ch, sh = np.cos(0.5 * yaw), np.sin(0.5 * yaw)
-    w, qx, qy, qz = qpos[:, 3], qpos[:, 4], qpos[:, 5], qpos[:, 6]
-    out[:, 3], out[:, 4], out[:, 5], out[:, 6] = ch * w - sh * qz, ch * qx - sh * qy, ch * qy + sh * qx, ch * qz + sh * w
+    """The same in-plane transform for MuJoCo qpos rows (root position and wxyz orientation): the
+    yaw quaternion (cos(yaw/2), 0, 0, sin(yaw/2)) times each orientation."""
+    qpos = np.asarray(qpos, np.float64)
+    out = np.empty_like(qpos)
+    kernels.turn_qpos_into(out, qpos, float(np.cos(yaw)), float(np.sin(yaw)), float(np.cos(0.5 * yaw)),
+                           float(np.sin(0.5 * yaw)), float(pivot_xy[0]), float(pivot_xy[1]), float(translation_xy[0]),
+                           float(translation_xy[1]))
     return out
 
 
