@@ -156,6 +156,34 @@ def place_rows(values, table, slots, placement, mask, written, upto, point_x, po
 
 
 @numba.njit(**_JIT)
+def forward_kinematics_into(root_pos, local_rot, offsets, parents, pos, rot):
+    """Global body positions pos (T, B, 3) and xyzw rotations rot (T, B, 4) of T frames from the
+    root's positions (T, 3) and the local rotations (T, B, 4), bodies in tree order (parents[i] < i,
+    -1 for the root); rotations.quat_mul and quat_rotate's operations in their order (the same
+    numbers as motion.kinematics's numpy loop over bodies, which cost a third of an M+ segment)."""
+    for t in range(local_rot.shape[0]):
+        for i in range(local_rot.shape[1]):
+            p = parents[i]
+            if p < 0:
+                for c in range(4):
+                    rot[t, i, c] = local_rot[t, i, c]
+                for c in range(3):
+                    pos[t, i, c] = root_pos[t, c]
+                continue
+            ax, ay, az, aw = rot[t, p, 0], rot[t, p, 1], rot[t, p, 2], rot[t, p, 3]
+            bx, by, bz, bw = local_rot[t, i, 0], local_rot[t, i, 1], local_rot[t, i, 2], local_rot[t, i, 3]
+            rot[t, i, 0] = aw * bx + ax * bw + ay * bz - az * by
+            rot[t, i, 1] = aw * by - ax * bz + ay * bw + az * bx
+            rot[t, i, 2] = aw * bz + ax * by - ay * bx + az * bw
+            rot[t, i, 3] = aw * bw - ax * bx - ay * by - az * bz
+            vx, vy, vz = offsets[i, 0], offsets[i, 1], offsets[i, 2]
+            tx, ty, tz = 2.0 * (ay * vz - az * vy), 2.0 * (az * vx - ax * vz), 2.0 * (ax * vy - ay * vx)
+            pos[t, i, 0] = pos[t, p, 0] + (vx + aw * tx + (ay * tz - az * ty))
+            pos[t, i, 1] = pos[t, p, 1] + (vy + aw * ty + (az * tx - ax * tz))
+            pos[t, i, 2] = pos[t, p, 2] + (vz + aw * tz + (ax * ty - ay * tx))
+
+
+@numba.njit(**_JIT)
 def turn_qpos_into(out, qpos, c, s, ch, sh, px, py, tx, ty):
     """out (n, nq) = qpos with its root turned about the vertical through (px, py) by the yaw whose
     cosine and sine are c, s (ch, sh: of half of it), then moved by (tx, ty); as

@@ -67,6 +67,18 @@ def test_mplus_keeps_upper_of_one_and_lower_of_other(lib):
     assert np.allclose(comb.root_pos, lo.root_pos[:n])
 
 
+def test_combined_features_are_those_of_the_combined_motion(lib):
+    """combine_features reuses the clips' hinge angles: the numbers computing them anew gives."""
+    from dataclasses import fields
+
+    for upper, lower, start, stop in [("Atk_SlashRight", "WalkForward01", 0, 120), ("Taunt_Roar", "RunLeft", 17, 90),
+                                      ("Idle_Ready", "Fall_Backward", 5, None)]:
+        fast = lib.combine_features(upper, lower, start, stop)
+        slow = lib.features_of(lib.combine(upper, lower).slice(start, stop))
+        for f in fields(slow):
+            np.testing.assert_array_equal(getattr(fast, f.name), getattr(slow, f.name), err_msg=f.name)
+
+
 def test_unknown_clip_names_the_clip(lib):
     with pytest.raises(UnknownClipError, match="Atk_SlashSideways"):
         lib.index("Atk_SlashSideways")

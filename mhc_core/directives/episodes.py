@@ -43,10 +43,11 @@ class ClipDirectives:
         a = int(rng.choice(len(lib.clips), p=self.weights))
         if rng.random() < cfg.mplus_prob:
             b = int(rng.choice(len(lib.clips), p=self.weights))
-            motion = lib.combine(lib.names[a], lib.names[b])
-            n = min(n_frames, motion.n_frames)
-            start = int(rng.integers(0, motion.n_frames - n + 1))
-            return from_features(lib.features_of(motion.slice(start, start + n)), label=f"{lib.names[a]}+{lib.names[b]}")
+            total = min(lib.clips[a].n_frames, lib.clips[b].n_frames)  # combine's length
+            n = min(n_frames, total)
+            start = int(rng.integers(0, total - n + 1))
+            return from_features(lib.combine_features(lib.names[a], lib.names[b], start, start + n),
+                                 label=f"{lib.names[a]}+{lib.names[b]}")
         full = self.full[a]
         n = min(n_frames, full.length)
         start = int(rng.integers(0, full.length - n + 1))

@@ -62,11 +62,12 @@ def to_heading_frame(root_pos: np.ndarray, root_rot: np.ndarray, points: np.ndar
     return R.quat_rotate(np.broadcast_to(inv, points.shape[:-1] + (4,)), points - root_pos[..., None, :])
 
 
-def compute_features(root_pos, local_rot, offsets, parents, fps, limits) -> MotionFeatures:
+def compute_features(root_pos, local_rot, offsets, parents, fps, limits, dof=None) -> MotionFeatures:
+    """dof: the hinge angles of local_rot when already known (else computed, within `limits`)."""
     dt = 1.0 / fps
     body_pos, body_rot = forward_kinematics(root_pos, local_rot, offsets, parents)
     root_rot = local_rot[:, 0]
-    dof = local_rot_to_dof(local_rot, limits)
+    dof = local_rot_to_dof(local_rot, limits) if dof is None else dof
     return MotionFeatures(
         fps=fps,
         root_pos=root_pos,

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from mhc_core import kernels
 from mhc_core import rotations as R
 from mhc_core.skeleton import JOINT_BODIES, BODY_INDEX, N_DOF
 
@@ -11,18 +12,13 @@ _AXIS = {"x": 0, "y": 1, "z": 2}
 
 def forward_kinematics(root_pos, local_rot, offsets, parents):
     """Global body positions (..., 17, 3) and rotations (..., 17, 4) from local rotations."""
-    n = local_rot.shape[-2]
-    g_rot = [None] * n
-    g_pos = [None] * n
-    for i in range(n):
-        p = parents[i]
-        if p < 0:
-            g_rot[i] = local_rot[..., i, :]
-            g_pos[i] = root_pos
-        else:
-            g_rot[i] = R.quat_mul(g_rot[p], local_rot[..., i, :])
-            g_pos[i] = g_pos[p] + R.quat_rotate(g_rot[p], np.broadcast_to(offsets[i], root_pos.shape))
-    return np.stack(g_pos, axis=-2), np.stack(g_rot, axis=-2)
+    lead = local_rot.shape[:-2]
+    rot = np.ascontiguousarray(local_rot, np.float64).reshape(-1, *local_rot.shape[-2:])
+    root = np.ascontiguousarray(np.broadcast_to(root_pos, lead + (3,)), np.float64).reshape(-1, 3)
+    pos, out = np.empty(rot.shape[:-1] + (3,)), np.empty_like(rot)
+    kernels.forward_kinematics_into(root, rot, np.ascontiguousarray(offsets, np.float64),
+                                    np.ascontiguousarray(parents, np.int64), pos, out)
+    return pos.reshape(lead + pos.shape[-2:]), out.reshape(lead + out.shape[-2:])
 
 
 def _violation(angles: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:

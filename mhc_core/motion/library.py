@@ -12,7 +12,7 @@ from mhc_core import paths
 from mhc_core import rotations as R
 from mhc_core.motion.clip import Clip, load_clip, short_name
 from mhc_core.motion.features import MotionFeatures, compute_features
-from mhc_core.skeleton import BODY_INDEX, LOWER_BODY
+from mhc_core.skeleton import BODY_INDEX, LOWER_BODY, dof_ids
 
 
 class UnknownClipError(KeyError):
@@ -108,6 +108,18 @@ class MotionLibrary:
         lower_ids = [BODY_INDEX[b] for b in LOWER_BODY]
         local[:, lower_ids] = lo.local_rot[:n, lower_ids]
         return Motion(lo.fps, lo.root_pos[:n].copy(), local)
+
+    def combine_features(self, upper: str, lower: str, start: int = 0, stop: int | None = None) -> MotionFeatures:
+        """features_of(combine(upper, lower).slice(start, stop)) with the hinge angles taken from
+        the two clips' own features: local_rot_to_dof works frame by frame and joint by joint, so
+        these are its numbers, at a third less of an M+ segment's cost (a bank renewal's)."""
+        motion = self.combine(upper, lower).slice(start, stop)
+        n = motion.n_frames
+        dof = self.features[self.index(upper)].dof[start:start + n].copy()
+        lower_dof = dof_ids(LOWER_BODY)
+        dof[:, lower_dof] = self.features[self.index(lower)].dof[start:start + n, lower_dof]
+        return compute_features(motion.root_pos, motion.local_rot, self.offsets, self.parents, motion.fps, self.limits,
+                                dof=dof)
 
     def required_joint_ranges_deg(self, margin_deg: float = 5.0) -> dict[str, list[float]]:
         """Hinge ranges covering every clip frame, widened by a margin, only where the MJCF's are exceeded."""
