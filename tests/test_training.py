@@ -182,3 +182,18 @@ def test_bf16_runs_only_where_the_cpu_has_bf16_units(monkeypatch):
         assert model.actor.bf16 is native and model.critic.bf16 is native
         assert style.PartDiscriminator(8, (4,), bf16=True).bf16 is native
         assert ActorCritic(300, 5, dataclasses.replace(small, bf16=False)).actor.bf16 is False
+
+
+def test_a_rollout_step_samples_what_the_distribution_does():
+    """act() writes distribution(obs)'s sample and log_prob out: the same draws and numbers."""
+    from mhc_core.training.networks import ActorCritic, NetworkConfig
+
+    model = ActorCritic(300, 5, NetworkConfig(encoder=(16,), embedding=4, actor=(16,), critic=(16,), log_std=-1.3))
+    obs = torch.randn(32, 300)
+    torch.manual_seed(11)
+    action, logp = model.act(obs)
+    torch.manual_seed(11)
+    with torch.no_grad():
+        dist = model.distribution(obs)
+        expected = dist.sample()
+    assert torch.equal(action, expected) and torch.equal(logp, dist.log_prob(expected).sum(-1))

@@ -5,6 +5,7 @@ so PPO ratios agree."""
 from __future__ import annotations
 
 import copy
+import math
 from contextlib import nullcontext
 from dataclasses import dataclass
 
@@ -12,6 +13,8 @@ import torch
 from torch import nn
 
 from mhc_core.sim.observations import PROPRIO_SIZE
+
+_LOG_SQRT_2PI = math.log(math.sqrt(2 * math.pi))  # as torch.distributions.Normal.log_prob has it
 
 
 @dataclass(frozen=True)
@@ -122,9 +125,14 @@ class ActorCritic(nn.Module):
     def distribution(self, obs: torch.Tensor) -> torch.distributions.Normal:
         return torch.distributions.Normal(self.act_mean(obs), self.log_std.exp())
 
-    @torch.no_grad()
+    @torch.inference_mode()
     def act(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        """A rollout step's inference: sampled actions and their log-probabilities (the actor only)."""
-        dist = self.distribution(obs)
-        action = dist.sample()
-        return action, dist.log_prob(action).sum(-1)
+        """A rollout step's inference: sampled actions and their log-probabilities (the actor only).
+        distribution(obs)'s sample and log_prob written out, the same numbers and random draws:
+        building the distribution and no_grad's bookkeeping were 0.3-0.4 ms of a 3.3 ms step for
+        128 humanoids."""
+        mean = self.act_mean(obs)
+        scale = self.log_std.exp().expand_as(mean)
+        action = torch.normal(mean, scale)
+        logp = -((action - mean) ** 2) / (2 * scale ** 2) - scale.log() - _LOG_SQRT_2PI
+        return action, logp.sum(-1)
