@@ -318,5 +318,23 @@ def train(config_path, out, resume, smoke):
     click.echo(f"run directory: {run_dir}")
 
 
+@main.command()
+@click.argument("first", type=click.Path(exists=True, dir_okay=False))
+@click.argument("second", type=click.Path(exists=True, dir_okay=False))
+@click.option("--weight", type=click.FloatRange(0.0, 1.0), required=True,
+              help="0: FIRST's weights, 1: SECOND's, between: the line between them")
+@click.option("--out", type=click.Path(dir_okay=False), required=True, help="the blended policy file")
+def blend(first, second, weight, out):
+    """Interpolate two policies of the same network weight by weight (a checkpoint and its fine-tune)."""
+    from mhc_core.training.checkpoint import CheckpointError, blend_policies, save_policy
+
+    try:
+        model, env_cfg, meta = blend_policies(first, second, weight)
+    except CheckpointError as exc:
+        raise click.ClickException(str(exc))
+    save_policy(model, env_cfg, Path(out), meta)
+    click.echo(f"{out}: {1 - weight:g} x {first} + {weight:g} x {second}")
+
+
 if __name__ == "__main__":
     main()

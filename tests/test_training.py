@@ -197,3 +197,33 @@ def test_a_rollout_step_samples_what_the_distribution_does():
         dist = model.distribution(obs)
         expected = dist.sample()
     assert torch.equal(action, expected) and torch.equal(logp, dist.log_prob(expected).sum(-1))
+
+
+def test_blending_two_policies_interpolates_every_weight(tmp_path):
+    from mhc_core.cli import main
+    from click.testing import CliRunner
+    from mhc_core.training.checkpoint import blend_policies, save_policy
+    from mhc_core.training.networks import ActorCritic
+
+    cfg = _small(8 * 16)
+    models = []
+    for k in range(2):
+        torch.manual_seed(k)
+        m = ActorCritic(cfg.env.obs_size, 31, cfg.network)
+        m.norm.mean.normal_()
+        save_policy(m, cfg.env, tmp_path / f"p{k}.pt", {"samples": 100 * k})
+        models.append(m.state_dict())
+    for w in (0.0, 0.3, 1.0):
+        model, env_cfg, meta = blend_policies(tmp_path / "p0.pt", tmp_path / "p1.pt", w)
+        for name, value in model.state_dict().items():
+            expected = (1 - w) * models[0][name] + w * models[1][name]
+            assert torch.allclose(value, expected, atol=1e-6), name
+        assert env_cfg == cfg.env and meta["blend"]["weight"] == w
+    result = CliRunner().invoke(main, ["blend", str(tmp_path / "p0.pt"), str(tmp_path / "p1.pt"), "--weight", "0.5",
+                                       "--out", str(tmp_path / "mid.pt")])
+    assert result.exit_code == 0, result.output
+    assert load_policy(tmp_path / "mid.pt")[2]["blend"]["weight"] == 0.5
+    other = ActorCritic(cfg.env.obs_size, 31, dataclasses.replace(cfg.network, embedding=cfg.network.embedding + 1))
+    save_policy(other, cfg.env, tmp_path / "other.pt")
+    with pytest.raises(CheckpointError, match="only the same network blends"):
+        blend_policies(tmp_path / "p0.pt", tmp_path / "other.pt", 0.5)
