@@ -4,7 +4,9 @@
 # The controller turns far better standing than slashing (step-6 checkpoint, 20 goals 5-10 m
 # away: 7/20 arrived when it started slashing at once, most failures circling near the start
 # with the goal behind it), so it first faces the goal, and between two slashes faces it again
-# when it has drifted more than off_course off it.
+# when it has drifted more than off_course off it. A fall on the way is not the end (as in A2): it
+# gets up and faces the goal again; each of the shipped checkpoint's 6 failures in 40 runs on an
+# AVX2 EPYC had it lying 7-19 s under the slash-and-walk directive, which it does not rise from.
 name: a1_slash_walk_fall
 description: Walk to the goal while slashing, then fall down and get up.
 parameters:
@@ -15,6 +17,7 @@ parameters:
   off_course: 1.0         # rad: between slashes, face the goal again beyond this
 variables:
   slashes: 0
+  falls: 0
 tick: 0.1
 timeout: 45.0
 initial: face_goal
@@ -37,6 +40,7 @@ states:
       - set: {slashes: "slashes + 1"}
     transitions:
       - {to: fall, guard: "distance_to(goal) < arrive_radius"}
+      - {to: recover, guard: fallen}
       - {to: face_goal, guard: "clip_finished and abs(heading_error(heading_to(goal))) > off_course"}
       - {to: slash_left, guard: clip_finished}
   slash_left:
@@ -48,8 +52,18 @@ states:
       - set: {slashes: "slashes + 1"}
     transitions:
       - {to: fall, guard: "distance_to(goal) < arrive_radius"}
+      - {to: recover, guard: fallen}
       - {to: face_goal, guard: "clip_finished and abs(heading_error(heading_to(goal))) > off_course"}
       - {to: slash_right, guard: clip_finished}
+  recover:
+    on_entry:
+      - set: {falls: "falls + 1"}
+      - log: "fell on the way at t={time} (fall {falls}); getting up"
+    directive: idle         # MHC recovers by itself once down
+    transitions:
+      - {to: face_goal, guard: "got_up or (not fallen and time_in_state > 0.5)"}
+    timeout: 10.0
+    on_timeout: failed
   fall:
     on_entry:
       - log: "reached the goal after {slashes} slashes at t={time}; falling"
