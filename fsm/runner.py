@@ -17,6 +17,8 @@ from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
+from mhc_core.machine import describe
+
 from .compiler import (Catalog, CompiledDirective, CompiledLog, CompiledMachine,
                        CompiledTransition, compile_machine)
 from .expr import RNG_KEY, CompiledExpr, as_runtime_value, humanoid_env, type_of_value
@@ -138,6 +140,7 @@ def run_batch(machine: Machine, executor: Any, catalog: Catalog,
             for hook in config.hooks:
                 hook(record, episode_dir)
     summary = summarize(machine, records)
+    summary["computer"] = describe()  # "machine" is the state machine here
     if config.out_dir is not None:
         (Path(config.out_dir) / "summary.json").write_text(json.dumps(summary, indent=2))
     return BatchResult(records, summary)

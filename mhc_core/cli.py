@@ -288,7 +288,10 @@ def bench_executor_cmd(seconds, checkpoint, as_json):
     t = time.perf_counter()
     ex.execute(d, seconds)
     wall = time.perf_counter() - t
-    r = {"simulated_s": seconds, "wall_s": round(wall, 3), "real_time_factor": round(seconds / wall, 1)}
+    from mhc_core.machine import describe
+
+    r = {"simulated_s": seconds, "wall_s": round(wall, 3), "real_time_factor": round(seconds / wall, 1),
+         "machine": describe()}
     _emit(r, as_json, [f"{k}: {v}" for k, v in r.items()])
 
 

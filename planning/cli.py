@@ -29,6 +29,7 @@ from fsm.compiler import Catalog
 from fsm.diagnostics import FSMValidationError
 from fsm.plot import plot_paths, render_run
 from fsm.runner import EpisodeRecord, RunConfig, run_batch
+from mhc_core.machine import describe
 from planning.collect import (Collected, collect, load_collection, relabel, save_collection,
                               settings_differences, with_fingerprint)
 from planning.dacmdp import build_mdp
@@ -159,6 +160,7 @@ def run_plan(task: PlanTask, out_dir: str | Path, make_executor: ExecutorFactory
                        "executor": executor_id,
                        "collect_seconds": collected.meta.get("collect_seconds")}
     summary["seconds"] = {k: round(v, 3) for k, v in timings.items()}
+    summary["computer"] = describe()
     summary["files"] = {"policy": "policy.npz", "fsm": "plan.fsm.yaml", "paths": "paths.png",
                         "outcomes": "outcomes.png",
                         "value": value_png.name if value_png else None,

@@ -304,6 +304,7 @@ def test_batch_writes_logs_trajectories_and_summary(tmp_path):
     successes = [r.success for r in result.records]
     assert summary["success_rate"] == pytest.approx(sum(successes) / 6)
     assert summary["n_episodes"] == 6 and summary["n_success"] == sum(successes)
+    assert summary["computer"]["cpu"] and summary["computer"]["cpus"] >= 1  # which CPU kind made the numbers
     assert [e["seed"] for e in summary["episodes"]] == list(range(3, 9))
     assert [e["success"] for e in summary["episodes"]] == successes
     assert calls == [(seed, f"episode_{i:03d}") for i, seed in enumerate(range(3, 9))]

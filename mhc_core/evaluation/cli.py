@@ -148,7 +148,10 @@ def eval_stage1(checkpoint, seed, out, height):
 
     from mhc_core.evaluation.stage1 import stage1_checks
 
+    from mhc_core.machine import describe
+
     result = stage1_checks(checkpoint, seed, height=height)
+    result["machine"] = describe()
     Path(out).parent.mkdir(parents=True, exist_ok=True)
     Path(out).write_text(json.dumps(result, indent=2))
     click.echo(json.dumps(result["targets"], indent=2))

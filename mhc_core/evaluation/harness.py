@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import platform
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,6 +20,7 @@ import torch
 from tqdm import tqdm
 
 from mhc_core import paths
+from mhc_core.machine import describe
 from mhc_core.evaluation import suites as S
 from mhc_core.evaluation.baselines import baseline
 from mhc_core.evaluation.metrics import episode_metrics, jitter, summarize
@@ -154,7 +154,7 @@ def run_suite(suite: str, controller: Controller, episodes: int | None = None, s
         "best": rows[best]["case"],
         "worst": rows[worst]["case"],
         "wall_s": round(wall, 2),
-        "machine": {"cpus": _cpus(), "python": platform.python_version(), "torch": torch.__version__},
+        "machine": describe(),
         "cases": rows,
     }
     if out_dir is not None:
@@ -176,7 +176,3 @@ def _episode_arrays(cases, rows, qpos, best, worst) -> dict:
     return out
 
 
-def _cpus() -> int:
-    import os
-
-    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)

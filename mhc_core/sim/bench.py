@@ -13,6 +13,7 @@ import time
 import numpy as np
 import torch
 
+from mhc_core.machine import describe
 from mhc_core.sim.env import EnvConfig, MHCEnv
 from mhc_core.training.networks import ActorCritic, NetworkConfig
 
@@ -65,7 +66,8 @@ def bench_env(cfg: EnvConfig = EnvConfig(), steps: int = 200, seed: int = 0, net
         return float(np.median([f(r) for r in runs]))
 
     out = {"n_envs": n, "substeps": cfg.physics.substeps, "repeats": len(runs), "torch_threads": torch_threads,
-           "actor_bf16": model.actor.bf16}  # bf16 only on a CPU with bf16 units (networks.native_bf16)
+           "actor_bf16": model.actor.bf16,  # bf16 only on a CPU with bf16 units (networks.native_bf16)
+           "machine": describe()}
     out.update({f"{k}_steps_per_s": round(median(lambda r, k=k: r[k][0])) for k in ("physics", "env", "policy")})
     out.update({f"{k}_over_physics": round(median(lambda r, k=k: r[k][0] / r["physics"][0]), 3) for k in ("env", "policy")})
     out.update({f"{k}_main_us": round(median(lambda r, k=k: r[k][1]), 2) for k in ("physics", "env", "policy")})
