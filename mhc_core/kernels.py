@@ -107,6 +107,16 @@ def directive_window_into(obs, col, step, values, ids, t, window, mask, root, hc
 
 
 @numba.njit(**_JIT)
+def mask_view_into(obs, col, mask, ids, index):
+    """obs[r, col:col + len(index)] = humanoid ids[r]'s mask at `index`, as 0/1 (a fancy-index
+    gather and cast took 40 us a step)."""
+    for r in range(obs.shape[0]):
+        m = mask[ids[r]]
+        for d in range(index.shape[0]):
+            obs[r, col + d] = 1.0 if m[index[d]] else 0.0
+
+
+@numba.njit(**_JIT)
 def _place_row(dst, src, c, s, px, py, point_x, point_y, vec_x, vec_y, mask, turned):
     """dst = src with its points (columns point_x/point_y) rotated about (px, py), its planar
     vectors rotated, and every masked value zeroed; float32 arithmetic, as
@@ -337,9 +347,9 @@ def drifted_into(out, body_pos, ref, mask, path_xy, sl, max_body, max_root, max_
 @numba.njit(**_JIT)
 def kinematics_into(mj_kinematics, model, data, qpos, d_qpos, d_xpos, d_xquat, d_xmat, pos, quat, mat):
     """MuJoCo's own kinematics pass for each row of qpos (n, nq), in one compiled loop: the
-    positions (n, B, 3), wxyz orientations (n, B, 4) and rotation matrices (n, B, 9) of bodies
-    1..B. mj_kinematics: a ctypes function of (model address, data address); d_*: that MjData's
-    qpos, xpos, xquat and xmat arrays."""
+    positions (n, B, 3), xyzw orientations (n, B, 4; MuJoCo's are wxyz) and rotation matrices
+    (n, B, 9) of bodies 1..B. mj_kinematics: a ctypes function of (model address, data address);
+    d_*: that MjData's qpos, xpos, xquat and xmat arrays."""
     for k in range(qpos.shape[0]):
         for j in range(qpos.shape[1]):
             d_qpos[j] = qpos[k, j]
@@ -347,8 +357,9 @@ def kinematics_into(mj_kinematics, model, data, qpos, d_qpos, d_xpos, d_xquat, d
         for b in range(pos.shape[1]):
             for c in range(3):
                 pos[k, b, c] = d_xpos[b + 1, c]
-            for c in range(4):
-                quat[k, b, c] = d_xquat[b + 1, c]
+            for c in range(3):
+                quat[k, b, c] = d_xquat[b + 1, c + 1]
+            quat[k, b, 3] = d_xquat[b + 1, 0]
             for c in range(9):
                 mat[k, b, c] = d_xmat[b + 1, c]
 

@@ -245,7 +245,7 @@ class MHCEnv:
         obs = np.empty((n, self.cfg.obs_size), np.float32)
         proprioception(s, obs[:, :PROPRIO_SIZE])
         directive_window(self.values, ids, self.t, self._window, self.mask, s, obs, PROPRIO_SIZE)
-        obs[:, -OBS_STEP:] = self.mask[ids][:, OBS_INDEX]
+        kernels.mask_view_into(obs, self.cfg.obs_size - OBS_STEP, self.mask, ids, OBS_INDEX)
         return obs
 
     def reference(self, offset: int = 0) -> np.ndarray:

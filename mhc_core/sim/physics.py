@@ -165,17 +165,23 @@ class BatchedPhysics:
 
     def read(self, ids: np.ndarray | None = None) -> BodyState:
         """The state of all humanoids, or of rows `ids` only (after a partial reset)."""
-        ids = np.arange(self.n) if ids is None else np.asarray(ids)
-        n, lay = len(ids), self.layout
+        # all rows: copies of slices (a gather over arange cost 10 us an array)
+        rows = slice(None) if ids is None else np.asarray(ids)
+        n, lay = (self.n if ids is None else len(rows)), self.layout
         pos = np.empty((n, 17, 3))
         quat = np.empty((n, 17, 4))
         mat = np.empty((n, 17, 9))
-        qpos = self.state[ids, self._qpos]
+        qpos = _owned(self.state[rows, self._qpos])
         kernels.kinematics_into(_MJ_KINEMATICS, self._skeleton._address, self._skeleton_data._address, qpos,
                                 *self._kin_io, pos, quat, mat)
-        s = self._sensors[ids]
+        s = _owned(self._sensors[rows])
         return BodyState(
-            qpos=qpos, qvel=self.state[ids, self._qvel], body_pos=pos, body_rot=R.from_wxyz(quat),
+            qpos=qpos, qvel=_owned(self.state[rows, self._qvel]), body_pos=pos, body_rot=quat,
             body_linvel=s[:, lay.linvel].reshape(n, 17, 3), body_angvel=s[:, lay.angvel].reshape(n, 17, 3),
             actuator_force=s[:, lay.actuator_force], body_mat=mat.reshape(n, 17, 3, 3),
         )
+
+
+def _owned(a: np.ndarray) -> np.ndarray:
+    """a, or a copy when it is a view into another array (a BodyState never aliases the physics')."""
+    return a if a.base is None else a.copy()
