@@ -258,3 +258,30 @@ def test_a_model_other_than_the_character_is_read_with_itself():
     phys = BatchedPhysics(model, 2, cfg, nthread=1)
     assert phys._skeleton is model
     phys.close()
+
+
+def test_placing_a_pose_gives_what_a_full_forward_pass_gives():
+    """set_state runs mj_forward without constraints: the state and sensors it keeps are those of
+    the full model's pass, bit for bit, also for fallen poses in contact with the floor."""
+    from mhc_core.sim.fallen import FallenPool
+    from mhc_core.sim.physics import STATE_SPEC
+
+    cfg = PhysicsConfig()
+    model = build_model(cfg)
+    phys = BatchedPhysics(model, 6, cfg, nthread=1)
+    assert not model.opt.disableflags & int(mujoco.mjtDisableBit.mjDSBL_CONSTRAINT)  # the physics' own is untouched
+    pool = FallenPool.get(model, cfg)
+    rng = np.random.default_rng(5)
+    qpos, qvel = pool.qpos[:6].copy(), pool.qvel[:6] + rng.normal(0, 0.5, (6, model.nv))
+    phys.set_state(np.arange(6), qpos, qvel)
+    d, state = mujoco.MjData(model), np.empty(mujoco.mj_stateSize(model, STATE_SPEC))
+    contacts = 0
+    for i in range(6):
+        d.qpos[:], d.qvel[:], d.ctrl[:] = qpos[i], qvel[i], qpos[i, 7:]
+        mujoco.mj_forward(model, d)
+        mujoco.mj_getState(model, d, state, STATE_SPEC)
+        contacts += d.ncon
+        np.testing.assert_array_equal(phys.state[i], state)
+        np.testing.assert_array_equal(phys._sensors[i], d.sensordata)
+    assert contacts > 0  # the poses lie on the floor
+    phys.close()

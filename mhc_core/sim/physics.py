@@ -6,6 +6,7 @@ of the last substep (one physics substep old, which only velocities tolerate).
 """
 from __future__ import annotations
 
+import copy
 import ctypes
 from dataclasses import dataclass, fields
 from functools import cached_property
@@ -102,7 +103,11 @@ class BatchedPhysics:
         self.nstate = mujoco.mj_stateSize(model, STATE_SPEC)
         self.layout: SensorLayout = sensor_layout()
         self._datas = [mujoco.MjData(model) for _ in range(self.nthread)]
-        self._kin = mujoco.MjData(model)  # set_state's mj_forward
+        # set_state's mj_forward, on a copy without constraints: what it reads (the sensors, the
+        # state) depends on none, and the contact solve of a fallen pose was 3/4 of its 46 us
+        self._pose_model = copy.deepcopy(model)
+        self._pose_model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONSTRAINT)
+        self._kin = mujoco.MjData(self._pose_model)
         self._skeleton = _skeleton_of(model, cfg)
         self._skeleton_data = mujoco.MjData(self._skeleton)
         # Views of the readout's buffers, for the compiled kinematics loop (bodies from 1: 0 is the world)
@@ -135,8 +140,8 @@ class BatchedPhysics:
             d.qpos[:] = qpos[k]
             d.qvel[:] = qvel[k]
             d.ctrl[:] = qpos[k][7:]
-            mujoco.mj_forward(self.model, d)
-            mujoco.mj_getState(self.model, d, self.state[i], STATE_SPEC)
+            mujoco.mj_forward(self._pose_model, d)
+            mujoco.mj_getState(self._pose_model, d, self.state[i], STATE_SPEC)
             self._sensors[i] = d.sensordata
 
     @property
