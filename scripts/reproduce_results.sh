@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates every committed result from the shipped checkpoint, in the order the README cites
-# them. Run after `bash scripts/setup.sh`; about 30-40 minutes on this project's 2-core machine.
+# them. Run after `bash scripts/setup.sh`; 8.6 minutes on the 2-core AVX2 EPYC of session 8 (30-40 on
+# the AMX Xeons before, in bf16).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export MUJOCO_GL="${MUJOCO_GL:-egl}"

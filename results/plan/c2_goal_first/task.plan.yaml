@@ -2,14 +2,13 @@
 # pays 1 at once and ends the episode; the goal, 3.6 m away, pays 3 and also ends it (on the
 # way b1's small pull toward it, -0.02 per metre left). Same actions and collection as every
 # b* task, so one collected data set serves them all; only rewards, terminations and gamma
-# differ. c1_swing_now.plan.yaml is this file with gamma 0.9 and its own outcomes.
+# differ. c1_swing_now.plan.yaml is this file with gamma 0.7 and its own outcomes.
 #
-# The arithmetic: the shipped controller covers ~0.4 m a decision (0.5 s): b1 and c2 take
-# 15-29 decisions to the goal (median ~22, turning included). A reward n decisions away is
-# worth gamma^(n-1): swinging now is worth 1; the goal at gamma 0.999 3 * 0.999^21 = 2.94 at
-# the median, less the pull's 0.02 * 22 * ~1.8 m = 0.79: 2.15 > 1 (1.87 at 29 decisions), so
-# c2 walks to the goal and never swings. At gamma 0.9 it is worth at best 3 * 0.9^14 = 0.69
-# (15 decisions) less the pull: < 1, c1 swings at once.
+# The arithmetic: the shipped controller (step 6) reaches the goal in 2.5-5.6 s, 5-12 decisions
+# of 0.5 s (median ~9). A reward n decisions away is worth gamma^(n-1): swinging now is worth 1;
+# the goal at gamma 0.999 3 * 0.999^8 = 2.98 at the median, less the pull's 0.02 * 9 * ~1.8 m =
+# 0.32: 2.65 > 1 (2.3 at 12 decisions), so c2 walks to the goal and never swings. At gamma 0.7
+# it is worth at best 3 * 0.7^4 = 0.72 (5 decisions) less the pull: < 1, c1 swings at once.
 name: c2_goal_first
 description: "Swing now (1, ends the episode) vs the goal (3), gamma 0.999: walks to the goal first."
 decision_period: 0.5            # s each chosen action is held
