@@ -155,6 +155,7 @@ def test_inference_without_autograd_gives_the_training_paths_numbers_after_every
     opt = torch.optim.Adam(model.parameters(), lr=1e-2)
     before = None
     for _ in range(3):
+        model.act(obs)  # a rollout step first: its bf16 copies, made under inference_mode, serve no_grad too
         train_path = model.act_mean(obs).detach()
         with torch.no_grad():
             rollout_path = model.act_mean(obs)

@@ -147,7 +147,6 @@ def eval_stage1(checkpoint, seed, out, height):
     from pathlib import Path
 
     from mhc_core.evaluation.stage1 import stage1_checks
-
     from mhc_core.machine import describe
 
     result = stage1_checks(checkpoint, seed, height=height)

@@ -20,11 +20,11 @@ import torch
 from tqdm import tqdm
 
 from mhc_core import paths
-from mhc_core.machine import describe
 from mhc_core.evaluation import suites as S
 from mhc_core.evaluation.baselines import baseline
 from mhc_core.evaluation.metrics import episode_metrics, jitter, summarize
 from mhc_core.evaluation.rollout import run_directives
+from mhc_core.machine import describe
 from mhc_core.motion.library import MotionLibrary, load_library
 from mhc_core.sim.env import EnvConfig, MHCEnv
 
@@ -174,5 +174,3 @@ def _episode_arrays(cases, rows, qpos, best, worst) -> dict:
                     f"{tag}_ref_pos": c.ref_pos.astype(np.float32), f"{tag}_joints": c.joints,
                     f"{tag}_row": np.array(json.dumps(rows[i]))})
     return out
-
-

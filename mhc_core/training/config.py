@@ -25,7 +25,7 @@ class RunConfig:
     torch_threads: int = 2  # the PPO update's
     # The rollout's. With torch's OpenMP workers sleeping between calls (mhc_core/__init__.py) a
     # second one helps: step 11's config ran at 1,724 samples/s with 1 and 1,804 with 2 (median of
-    # 20 iterations on a 2-core AVX2 EPYC; 1,639 with 1 spinning worker, the OpenMP default before).
+    # 20 iterations on a 2-core AVX2 EPYC; 1,639 with 1 worker spinning, OMP_WAIT_POLICY=ACTIVE).
     rollout_torch_threads: int = 2
     tensorboard: bool = True
     init_from: str | None = None  # a policy checkpoint to start from (a curriculum step); ignored on --resume
