@@ -201,8 +201,9 @@ def test_a_rollout_step_samples_what_the_distribution_does():
 
 
 def test_blending_two_policies_interpolates_every_weight(tmp_path):
-    from mhc_core.cli import main
     from click.testing import CliRunner
+
+    from mhc_core.cli import main
     from mhc_core.training.checkpoint import blend_policies, save_policy
     from mhc_core.training.networks import ActorCritic
 
