@@ -14,7 +14,7 @@ from mhc_core.directives.directive import (Directive, concatenate, from_features
 from mhc_core.directives.joystick_episodes import STAND_HEIGHT, JoystickEpisodes, command_sequence, write_commands
 from mhc_core.directives.masks import TRAINING_PRESETS, drop_joints, preset
 from mhc_core.directives.layout import LAYOUT
-from mhc_core.motion.library import MotionLibrary, UnknownClipError
+from mhc_core.motion.library import MotionLibrary, UnknownClipError, combined_frames
 
 
 @dataclass(frozen=True)
@@ -43,7 +43,7 @@ class ClipDirectives:
         a = int(rng.choice(len(lib.clips), p=self.weights))
         if rng.random() < cfg.mplus_prob:
             b = int(rng.choice(len(lib.clips), p=self.weights))
-            total = min(lib.clips[a].n_frames, lib.clips[b].n_frames)  # combine's length
+            total = combined_frames(lib.clips[a].n_frames, lib.clips[b].n_frames)
             n = min(n_frames, total)
             start = int(rng.integers(0, total - n + 1))
             return from_features(lib.combine_features(lib.names[a], lib.names[b], start, start + n),

@@ -103,7 +103,7 @@ class MotionLibrary:
         """M+: the upper body of one motion on the lower body (and root) of another."""
         up = self.motion(upper) if isinstance(upper, str) else upper
         lo = self.motion(lower) if isinstance(lower, str) else lower
-        n = min(up.n_frames, lo.n_frames)
+        n = combined_frames(up.n_frames, lo.n_frames)
         local = up.local_rot[:n].copy()
         lower_ids = [BODY_INDEX[b] for b in LOWER_BODY]
         local[:, lower_ids] = lo.local_rot[:n, lower_ids]
@@ -134,6 +134,11 @@ class MotionLibrary:
             if a < orig[k, 0] or b > orig[k, 1]:
                 out[name] = [round(float(max(a, -180.0)), 1), round(float(min(b, 180.0)), 1)]
         return out
+
+
+def combined_frames(upper_frames: int, lower_frames: int) -> int:
+    """The length of an M+ motion (MotionLibrary.combine): as long as the shorter of its two."""
+    return min(upper_frames, lower_frames)
 
 
 def resample(motion: Motion, times: np.ndarray, fps: float) -> Motion:
