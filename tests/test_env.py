@@ -49,6 +49,33 @@ def test_pd_held_standing_pose_stays_up_for_5s(lib):
     env.close()
 
 
+def test_a_pose_folded_over_with_the_head_below_the_pelvis_is_down(lib):
+    """The pose the shipped checkpoint's get-ups ended in: pelvis at standing height, propped on the
+    sword and shield (which may touch the ground), the head 0.2 m below the pelvis."""
+    from mhc_core.sim.env import FALL_HEIGHT, PELVIS_FALLEN, fallen_poses
+    from mhc_core.skeleton import BODY_INDEX
+
+    standing = lib.features[lib.index("Idle_Ready")].body_pos[0].copy()
+    assert not fallen_poses(standing)
+    folded = standing.copy()
+    folded[BODY_INDEX["head"], 2] = standing[0, 2] - 0.2
+    # no height rule applies: only the head's place relative to the pelvis says it is down
+    assert all(folded[BODY_INDEX[b], 2] >= h for b, h in FALL_HEIGHT.items()) and folded[0, 2] > PELVIS_FALLEN
+    assert fallen_poses(folded)
+    assert fallen_poses(np.stack([standing, folded])).tolist() == [False, True]
+
+
+def test_no_clip_that_does_not_fall_has_its_head_below_the_fall_rule(lib):
+    from mhc_core.sim.env import HEAD_OVER_PELVIS
+    from mhc_core.skeleton import BODY_INDEX
+
+    for name, f in zip(lib.names, lib.features):
+        if "Fall_" in name:
+            continue
+        over = f.body_pos[:, BODY_INDEX["head"], 2] - f.body_pos[:, 0, 2]
+        assert over.min() >= HEAD_OVER_PELVIS + 0.1, (name, float(over.min()))
+
+
 def test_termination_fires_on_a_fall(lib):
     env = MHCEnv(dataclasses.replace(SMALL, n_envs=1, auto_reset=False, fallen_init_prob=0.1, terminate_on_drift=False),
                  library=lib)

@@ -7,7 +7,7 @@
 - stay up over 20 s with a new random command every 2 s,
 - crouch-walk with the root height lowered to 0.55 m,
 - fully specified clips (slashes, taunts, falls): success by the paper's failed-frame rule,
-- get up from a fallen pose (pelvis above 0.7 m within 5 s),
+- get up from a fallen pose (pelvis above 0.7 m, head above the pelvis, within 5 s),
 - back up facing away while a sword clip drives the upper body, standing and crouched (what FSM
   A2 asks for; a diagnostic, no target): distance covered along the commanded direction.
 """
@@ -21,6 +21,7 @@ from mhc_core.directives.layout import LAYOUT
 from mhc_core.directives.masks import preset
 from mhc_core.evaluation.metrics import episode_metrics
 from mhc_core.executor import MHCExecutor
+from mhc_core.sim.env import fallen_poses
 
 ROOT_FOLLOW_CLIPS = ("WalkForward01", "WalkLeft01", "WalkBackward01", "RunForward")
 # None: the joystick alone (root channels only), for contrast
@@ -160,9 +161,14 @@ def _backward_upper(clips=BACKWARD_UPPER_CLIPS, heights=(STAND_HEIGHT, 0.55), sp
 
 
 def _getup(ex: MHCExecutor, seed: int) -> dict:
+    """Up: the pelvis above 0.7 m in a pose that is not down (env.fallen_poses: the head above
+    the pelvis, nothing but the feet and props on the ground) at some step within 5 s."""
     ex.reset_batch(poses=["fallen"] * ex.n, seed=seed)
     ex.execute_batch([joystick(0.0, 0.0, seconds=6)] * ex.n, 5.0)
-    up = [bool((t.root[:, 2] > 0.7).any()) for t in ex.trajectories]
+    up = []
+    for t in ex.trajectories:
+        body = _body_positions(ex, np.array(t.qpos))
+        up.append(bool(((body[:, 0, 2] > 0.7) & ~fallen_poses(body)).any()))
     return {"episodes": ex.n, "got_up_rate": float(np.mean(up))}
 
 

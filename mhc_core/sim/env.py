@@ -27,7 +27,24 @@ from mhc_core.skeleton import BODY_INDEX, BODY_NAMES
 GROUND_OK = ("right_foot", "left_foot", "sword", "shield")
 PELVIS_FALLEN = 0.35  # m: lying or sitting; the data's deepest crouch keeps the pelvis near 0.5
 FALL_HEIGHT = {name: (0.3 if name == "head" else 0.15) for name in BODY_NAMES if name not in GROUND_OK}
+# m: the head at least this far above the pelvis, or the humanoid is down. Without it, a body
+# folded over on all fours (pelvis at standing height, head 0.2 m below it, propped on the sword
+# and shield, which may touch the ground) passed for standing: the shipped checkpoint ended 15 of 16
+# get-ups from fallen poses that way. Every frame of the 82 clips that do not fall keeps the head
+# 0.22 m or more above the pelvis.
+HEAD_OVER_PELVIS = 0.1
+_FALL_IDS = np.array([BODY_INDEX[b] for b in FALL_HEIGHT])
+_FALL_H = np.array(list(FALL_HEIGHT.values()))
+_HEAD = BODY_INDEX["head"]
 _DRIFT_FIELDS = np.array([LAYOUT.slices[f].start for f in ("root_xy", "root_linvel", "global_pos")])
+
+
+def fallen_poses(body_pos: np.ndarray) -> np.ndarray:
+    """Whether each pose (..., 17, 3 world body positions) is down: a body other than the feet
+    and props near the ground, the pelvis low, or the head not above the pelvis."""
+    z = body_pos[..., 2]
+    low_body = (z[..., _FALL_IDS] < _FALL_H).any(axis=-1)
+    return low_body | (z[..., 0] < PELVIS_FALLEN) | (z[..., _HEAD] < z[..., 0] + HEAD_OVER_PELVIS)
 
 
 @dataclass(frozen=True)
@@ -128,8 +145,6 @@ class MHCEnv:
         self.labels = [""] * self.n
         self.episode_return = np.zeros(self.n)
         self.blowups = 0
-        self._fall_ids = np.array([BODY_INDEX[b] for b in FALL_HEIGHT])
-        self._fall_h = np.array(list(FALL_HEIGHT.values()))
         self._window = np.asarray(cfg.window)
         self.state: BodyState | None = None
 
@@ -254,8 +269,7 @@ class MHCEnv:
         return self.values[np.arange(self.n), self.t + offset]
 
     def is_fallen(self, s: BodyState) -> np.ndarray:
-        low_body = (s.body_pos[:, self._fall_ids, 2] < self._fall_h).any(axis=1)
-        return low_body | (s.body_pos[:, 0, 2] < PELVIS_FALLEN)
+        return fallen_poses(s.body_pos)
 
     def drifted(self, s: BodyState, ref: np.ndarray) -> np.ndarray:
         """Whether each humanoid is further from its directive's given positions than allowed."""
