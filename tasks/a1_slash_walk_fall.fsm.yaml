@@ -12,7 +12,7 @@ description: Walk to the goal while slashing, then fall down and get up.
 parameters:
   goal: [5.0, 0.0]
   walk_speed: 1.0
-  arrive_radius: 0.6
+  arrive_radius: 0.5
   facing_tolerance: 0.3   # rad: facing the goal well enough to set off
   off_course: 1.0         # rad: between slashes, face the goal again beyond this
 variables:

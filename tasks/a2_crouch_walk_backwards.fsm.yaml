@@ -11,7 +11,7 @@ parameters:
   goal: [4.0, 2.0]
   walk_speed: 0.6
   crouch_height: 0.55
-  arrive_radius: 0.6
+  arrive_radius: 0.5
   facing_tolerance: 0.3   # rad: back to the goal well enough to set off
   off_course: 1.0         # rad: between swings, turn away from the goal again beyond this
 variables:
