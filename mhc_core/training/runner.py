@@ -25,7 +25,7 @@ from mhc_core.training.storage import RolloutStorage
 from mhc_core.training.style import StyleReward
 
 CSV_FIELDS = ("iteration", "samples", "wall_s", "samples_per_s", "reward", "track", "style", "episode_length",
-              "fall_rate", "approx_kl", "lr", "value_loss", "eval_success", "eval_mpjpe_mm", "blowups")
+              "fall_rate", "approx_kl", "clip_frac", "lr", "value_loss", "eval_success", "eval_mpjpe_mm", "blowups")
 
 
 class Trainer:
