@@ -69,10 +69,17 @@ class EpisodeRecord:
     trajectory: Trajectory
     messages: list[dict[str, Any]]  # from log actions
 
+    def states_entered(self) -> list[str]:
+        """Every state entered at least once, as paths from the top machine ("leg/walk"): what a
+        milestone on the way (A1's "fall": at the goal) needs to be counted apart from success."""
+        paths = {"/".join([*t.machine.split("/")[1:], t.target]) for t in self.transitions}
+        return sorted(paths)
+
     def summary(self) -> dict[str, Any]:
         return {"seed": self.seed, "success": self.success, "final_state": self.final_state,
                 "reason": self.reason, "end_time": self.end_time,
-                "transitions": sum(t.source is not None for t in self.transitions)}
+                "transitions": sum(t.source is not None for t in self.transitions),
+                "states_entered": self.states_entered()}
 
 
 RenderHook = Callable[[EpisodeRecord, Path], Any]
@@ -155,6 +162,9 @@ def summarize(machine: Machine, records: Sequence[EpisodeRecord]) -> dict[str, A
         "n_success": len(successes),
         "mean_success_time": (float(np.mean([r.end_time for r in successes]))
                               if successes else None),
+        # the fraction of episodes that entered each state at least once
+        "entered_rate": {state: sum(state in r.states_entered() for r in records) / len(records)
+                         for state in sorted({p for r in records for p in r.states_entered()})},
         "episodes": [r.summary() for r in records],
     }
 

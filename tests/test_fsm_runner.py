@@ -235,6 +235,7 @@ def test_a_sub_machine_runs_with_its_arguments_and_reports_success():
         (0.0, "outer/leg", None, "walk", "initial"),
         (3.9, "outer/leg", "walk", "there", "distance_to(goal) < 0.2"),
         (3.9, "outer", "leg", "done", "sub_done and sub_success")]  # same tick
+    assert record.states_entered() == ["done", "leg", "leg/there", "leg/walk"]
     # each point is labelled with the state that was active while moving there
     assert record.trajectory.state[1] == record.trajectory.state[-1] == "leg/walk"
 
@@ -307,6 +308,9 @@ def test_batch_writes_logs_trajectories_and_summary(tmp_path):
     assert summary["computer"]["cpu"] and summary["computer"]["cpus"] >= 1  # which CPU kind made the numbers
     assert [e["seed"] for e in summary["episodes"]] == list(range(3, 9))
     assert [e["success"] for e in summary["episodes"]] == successes
+    assert summary["entered_rate"] == {"toss": 1.0, "win": pytest.approx(sum(successes) / 6),
+                                       "lose": pytest.approx(1 - sum(successes) / 6)}
+    assert summary["episodes"][0]["states_entered"] == sorted(["toss", "win" if successes[0] else "lose"])
     assert calls == [(seed, f"episode_{i:03d}") for i, seed in enumerate(range(3, 9))]
     episode = tmp_path / "episode_000"
     lines = [json.loads(line) for line in (episode / "transitions.jsonl").read_text().splitlines()]
