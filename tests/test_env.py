@@ -141,6 +141,25 @@ def test_masked_channel_cannot_leak(env, lib):
     assert r[0] == r[1] and np.array_equal(obs[0], obs[1])
 
 
+def test_the_facing_terms_scale_is_configuration(env, lib):
+    """rewards.facing_k sets the facing term's k alone: exp(-k angle^2) at k = 0.5 is the fourth
+    root of k = 2's, and every other term's k stays CASCADE's."""
+    from mhc_core.sim.rewards import CASCADE, RewardConfig, term_scales
+
+    k = term_scales(RewardConfig(facing_k=0.5))
+    assert k.tolist() == [0.5 if term == "facing" else kk for term, _, kk, _ in CASCADE]
+    env.reset()
+    d = from_features(lib.features[lib.index("Idle_Ready")])
+    env.set_directive(0, d)
+    q = d.qpos[:1].copy()
+    q[0, 3:7] = [np.cos(0.3), np.sin(0.3), 0.0, 0.0]  # a root orientation ~1 rad off the clip's
+    env.place(np.array([0]), q, d.qvel[:1])
+    _, default = tracking_reward(env.state, env.reference(0), env.mask)
+    _, soft = tracking_reward(env.state, env.reference(0), env.mask, k)
+    assert 0.0 < default["facing"][0] < soft["facing"][0] < 1.0
+    assert soft["facing"][0] == pytest.approx(default["facing"][0] ** 0.25)
+
+
 def test_same_seed_same_rollout(lib):
     def run():
         e = MHCEnv(dataclasses.replace(SMALL, fallen_init_prob=0.5), library=lib)

@@ -20,7 +20,7 @@ from mhc_core.sim.character import PhysicsConfig, build_model
 from mhc_core.sim.fallen import FallenPool
 from mhc_core.sim.observations import OBS_STEP, PROPRIO_SIZE, directive_window, proprioception
 from mhc_core.sim.physics import BatchedPhysics, BodyState
-from mhc_core.sim.rewards import RewardConfig, energy_cost, tracking_reward
+from mhc_core.sim.rewards import RewardConfig, energy_cost, term_scales, tracking_reward
 from mhc_core.skeleton import BODY_INDEX, BODY_NAMES
 
 # Bodies allowed on the ground: feet, and the props' frames (the sword's is at its tip).
@@ -146,6 +146,7 @@ class MHCEnv:
         self.episode_return = np.zeros(self.n)
         self.blowups = 0
         self._window = np.asarray(cfg.window)
+        self._reward_k = term_scales(cfg.rewards)
         self.state: BodyState | None = None
 
     def close(self) -> None:
@@ -298,7 +299,7 @@ class MHCEnv:
         in_grace = self.grace > 0
         self.path_xy[in_grace] = s.body_pos[in_grace, 0, :2]
         if self.cfg.compute_rewards:
-            track, terms = tracking_reward(s, ref_next, self.mask)
+            track, terms = tracking_reward(s, ref_next, self.mask, self._reward_k)
             energy = energy_cost(actions, self.prev_actions, s.actuator_force, self.cfg.rewards)
         else:
             track, terms, energy = np.zeros(self.n), {}, np.zeros(self.n)

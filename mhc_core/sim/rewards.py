@@ -40,6 +40,10 @@ class RewardConfig:
     w_action_rate: float = 0.001  # * sum |a_t - a_{t-1}|
     w_torque: float = 0.00002  # * sum |tau|
     energy_clip: float = 25.0
+    # The facing term's k (CASCADE's default, 2.0): at k = 2 a pelvis tilted 1.7 rad (a body
+    # folded over on all fours) scores 0.003 and gates every later term off, so that pose keeps the
+    # height term alone and nothing leads away from it; a smaller k slopes the way up.
+    facing_k: float = 2.0
 
 
 _TERMS = tuple(term for term, *_ in CASCADE)
@@ -67,9 +71,17 @@ def tracking_errors(s: BodyState, ref: np.ndarray, mask: np.ndarray) -> dict[str
     return {term: (err[:, j], given[:, j]) for j, term in enumerate(_TERMS)}
 
 
-def tracking_reward(s: BodyState, ref: np.ndarray, mask: np.ndarray) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+def term_scales(cfg: RewardConfig) -> np.ndarray:
+    """Each CASCADE term's k under cfg (the facing term's may be set)."""
+    k = _K.copy()
+    k[_TERMS.index("facing")] = cfg.facing_k
+    return k
+
+
+def tracking_reward(s: BodyState, ref: np.ndarray, mask: np.ndarray,
+                    k: np.ndarray = _K) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     err, given = _error_arrays(s, ref, mask)
-    r = np.exp(-_K * err)
+    r = np.exp(-k * err)
     # A term counts when every earlier given term passes its threshold (masked terms pass).
     ok = ~given | (r >= _THRESHOLD)
     passing = np.ones_like(ok)
