@@ -22,6 +22,7 @@ from mhc_core.directives.masks import preset
 from mhc_core.evaluation.metrics import episode_metrics
 from mhc_core.executor import MHCExecutor
 from mhc_core.sim.env import fallen_poses
+from mhc_core.skeleton import BODY_INDEX
 
 ROOT_FOLLOW_CLIPS = ("WalkForward01", "WalkLeft01", "WalkBackward01", "RunForward")
 # None: the joystick alone (root channels only), for contrast
@@ -165,11 +166,14 @@ def _getup(ex: MHCExecutor, seed: int) -> dict:
     the pelvis, nothing but the feet and props on the ground) at some step within 5 s."""
     ex.reset_batch(poses=["fallen"] * ex.n, seed=seed)
     ex.execute_batch([joystick(0.0, 0.0, seconds=6)] * ex.n, 5.0)
-    up = []
+    up, cases = [], []
     for t in ex.trajectories:
         body = _body_positions(ex, np.array(t.qpos))
         up.append(bool(((body[:, 0, 2] > 0.7) & ~fallen_poses(body)).any()))
-    return {"episodes": ex.n, "got_up_rate": float(np.mean(up))}
+        # where it ended: a pelvis at standing height with the head below it is folded over
+        cases.append({"got_up": up[-1], "end_pelvis_m": float(body[-1, 0, 2]),
+                      "end_head_over_pelvis_m": float(body[-1, BODY_INDEX["head"], 2] - body[-1, 0, 2])})
+    return {"episodes": ex.n, "got_up_rate": float(np.mean(up)), "cases": cases}
 
 
 def stage1_checks(checkpoint=None, seed: int = 0, n: int = 8, stay_up_episodes: int = 20,
