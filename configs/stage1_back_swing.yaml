@@ -4,7 +4,7 @@
 # masks (a clip's upper body over joystick commands) at 4 of 10 presets (2). A fixed lr of 2e-5
 # (ASE's) in place of the KL target: bench/ppo_start_kl.py measures ~3e-7 of KL before the first
 # step, so the 0.027 that held the adaptive step at lr_min (1e-5) is the updates' own, with the
-# policy's small fixed std (exp(-2.9) = 0.055, a 0.002 shift of each action's mean gives 0.027).
+# policy's small fixed std (exp(-2.9) = 0.055: a 0.0023 shift of each of 31 action means gives 0.027).
 # Blend its snapshots with the warm start (mhc blend) to keep what the warm start had.
 env:
   n_envs: 128

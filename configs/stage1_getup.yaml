@@ -1,9 +1,9 @@
 # Curriculum step 13: real get-ups. A pose folded over on all fours (pelvis at standing height,
 # head below it, propped on the sword and shield) passed the fall test, so fallen starts learnt to
-# stop there: the shipped checkpoint ended 15 of 16 get-ups that way. With the head-over-pelvis rule
-# (env.HEAD_OVER_PELVIS) such a pose is down and ends the episode after the get-up grace. Warm start
-# from the shipped checkpoint with step 11's episode mix, fallen starts at 0.3 (step 11: 0.05; the
-# paper: 0.1), and step 12b's whole-rollout minibatches with the KL target.
+# stop there: all 8 of the shipped checkpoint's `mhc eval stage1` get-ups end so. With the
+# head-over-pelvis rule (env.HEAD_OVER_PELVIS) such a pose is down and ends the episode after the
+# get-up grace. Warm start from the shipped checkpoint with step 11's episode mix, fallen starts
+# at 0.3 (step 11: 0.05; the paper: 0.1), and step 12b's whole-rollout minibatches with the KL target.
 env:
   n_envs: 128
   nthread: 2

@@ -29,9 +29,9 @@ PELVIS_FALLEN = 0.35  # m: lying or sitting; the data's deepest crouch keeps the
 FALL_HEIGHT = {name: (0.3 if name == "head" else 0.15) for name in BODY_NAMES if name not in GROUND_OK}
 # m: the head at least this far above the pelvis, or the humanoid is down. Without it, a body
 # folded over on all fours (pelvis at standing height, head 0.2 m below it, propped on the sword
-# and shield, which may touch the ground) passed for standing: the shipped checkpoint ended 15 of 16
-# get-ups from fallen poses that way. Every frame of the 82 clips that do not fall keeps the head
-# 0.22 m or more above the pelvis.
+# and shield, which may touch the ground) passed for standing: all 8 of the shipped checkpoint's
+# get-up trials in `mhc eval stage1` end that way. Every frame of the 82 clips that do not fall
+# keeps the head 0.22 m or more above the pelvis.
 HEAD_OVER_PELVIS = 0.1
 _FALL_IDS = np.array([BODY_INDEX[b] for b in FALL_HEIGHT])
 _FALL_H = np.array(list(FALL_HEIGHT.values()))
