@@ -1,0 +1,39 @@
+"""Get-up trials from fallen poses, more of them than `mhc eval stage1` runs. One JSON line per
+checkpoint. Not a test.
+
+    python bench/getup_trials.py checkpoints/mhc_policy.pt runs/stage1_getup/policy.pt --seeds 0,1,2,3 --n 16
+
+Each seed draws `n` fallen poses and runs `mhc eval stage1`'s get-up check on them (a standing
+joystick directive for 5 s; up: the pelvis above 0.7 m in a pose that is not down, at some step).
+`got_up` counts those; `ended_up` counts the trials whose last pose has the head above the pelvis
+by env.HEAD_OVER_PELVIS, which a humanoid folded over on feet, sword and shield does not.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
+
+from mhc_core.evaluation.stage1 import _getup  # noqa: E402
+from mhc_core.executor import MHCExecutor  # noqa: E402
+from mhc_core.sim.env import HEAD_OVER_PELVIS  # noqa: E402
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("checkpoints", nargs="+")
+    ap.add_argument("--seeds", default="0,1,2,3")
+    ap.add_argument("--n", type=int, default=16, help="trials per seed")
+    args = ap.parse_args()
+    seeds = [int(s) for s in args.seeds.split(",")]
+    for ck in args.checkpoints:
+        cases = [c for s in seeds for c in _getup(MHCExecutor(ck, n=args.n, seed=s), s)["cases"]]
+        print(json.dumps({"checkpoint": ck, "trials": len(cases), "got_up": sum(c["got_up"] for c in cases),
+                          "ended_up": sum(c["end_head_over_pelvis_m"] > HEAD_OVER_PELVIS for c in cases)}), flush=True)
+
+
+if __name__ == "__main__":
+    main()
