@@ -128,29 +128,31 @@ def _body_positions(ex: MHCExecutor, qpos: np.ndarray) -> np.ndarray:
 
 
 def _backward_upper(clips=BACKWARD_UPPER_CLIPS, heights=(STAND_HEIGHT, 0.55), speed=0.6, seconds=5.0,
-                    settle=1.0, checkpoint=None, seed: int = 0) -> dict:
-    """Facing -x, told to move along +x at `speed` (backward) while each clip drives the upper
-    body, restarted when it finishes as FSM A2 does; distance along +x after `settle` s."""
-    cases = [(name, float(h)) for name in clips for h in heights]
+                    settle=1.0, checkpoint=None, seed: int = 0, ways=(0.0,)) -> dict:
+    """Told to move along each of `ways` (world yaw; default +x) at `speed` while facing the
+    other way (backward), while each clip drives the upper body, restarted when it finishes as
+    FSM A2 does; distance along the command after `settle` s."""
+    cases = [(name, float(h), float(w)) for name in clips for h in heights for w in ways]
     ex = MHCExecutor(checkpoint, n=len(cases), seed=seed)
-    ex.reset_batch(poses=["Idle_Ready"] * ex.n, headings=[np.pi] * ex.n)
+    ex.reset_batch(poses=["Idle_Ready"] * ex.n, headings=[np.pi + w for _, _, w in cases])
 
-    def directive(name, h):
-        lower = joystick(speed, np.pi, direction=0.0, height=h, seconds=seconds + 1)
+    def directive(name, h, way):
+        lower = joystick(speed, np.pi + way, direction=way, height=h, seconds=seconds + 1)
         return lower if name is None else combine(clip(name), lower)
 
     ds = [directive(*c) for c in cases]
     start, fell, chunk = None, np.zeros(ex.n, bool), 0.5
     for k in range(int(round(seconds / chunk))):
         if k == int(round(settle / chunk)):
-            start = ex.env.state.body_pos[:, 0, 0].copy()
+            start = ex.env.state.body_pos[:, 0, :2].copy()
         out = ex.execute_batch(ds, chunk)
         fell |= np.array([o.state.fallen for o in out])
         ds = [directive(*c) if "clip_finished" in o.events else d for c, d, o in zip(cases, ds, out)]
-    advance = ex.env.state.body_pos[:, 0, 0] - start
+    along = np.array([[np.cos(w), np.sin(w)] for _, _, w in cases])
+    advance = ((ex.env.state.body_pos[:, 0, :2] - start) * along).sum(1)
     want = speed * (seconds - settle)
-    rows = [{"upper": name or "none", "height_m": h, "advance_m": float(a), "ratio": float(a / want), "fell": bool(f)}
-            for (name, h), a, f in zip(cases, advance, fell)]
+    rows = [{"upper": name or "none", "height_m": h, "way_rad": w, "advance_m": float(a), "ratio": float(a / want),
+             "fell": bool(f)} for (name, h, w), a, f in zip(cases, advance, fell)]
 
     def mean_ratio(alone: bool):
         picked = [r["ratio"] for r in rows if (r["upper"] == "none") == alone]
