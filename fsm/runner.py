@@ -155,6 +155,7 @@ def run_batch(machine: Machine, executor: Any, catalog: Catalog,
 
 def summarize(machine: Machine, records: Sequence[EpisodeRecord]) -> dict[str, Any]:
     successes = [r for r in records if r.success]
+    entered = [set(r.states_entered()) for r in records]
     return {
         "machine": machine.name,
         "success_rate": len(successes) / len(records) if records else 0.0,
@@ -163,8 +164,8 @@ def summarize(machine: Machine, records: Sequence[EpisodeRecord]) -> dict[str, A
         "mean_success_time": (float(np.mean([r.end_time for r in successes]))
                               if successes else None),
         # the fraction of episodes that entered each state at least once
-        "entered_rate": {state: sum(state in r.states_entered() for r in records) / len(records)
-                         for state in sorted({p for r in records for p in r.states_entered()})},
+        "entered_rate": {state: sum(state in e for e in entered) / len(records)
+                         for state in sorted(set().union(*entered))},
         "episodes": [r.summary() for r in records],
     }
 
