@@ -160,6 +160,115 @@ def test_the_facing_terms_scale_is_configuration(env, lib):
     assert soft["facing"][0] == pytest.approx(default["facing"][0] ** 0.25)
 
 
+def _lying_on_the_back(standing: np.ndarray) -> np.ndarray:
+    """A standing pose's body positions turned 90 degrees about x, laid at 0.1 m."""
+    p = standing - standing[0]
+    p = p @ np.array([[1, 0, 0], [0, 0, -1], [0, 1, 0]]).T  # y -> z: the body's up axis now points along -y
+    p[:, 2] += 0.1 - p[:, 2].min()
+    return p
+
+
+def test_upright_is_one_for_clip_frames_and_low_on_the_ground(lib):
+    """The get-up term: ~1 for any standing clip frame, low folded over or lying, and 1 whatever
+    the pose when the directive's pelvis lies down (a fall clip's frame)."""
+    from mhc_core.sim.env import fallen_poses
+    from mhc_core.sim.rewards import upright
+    from mhc_core.skeleton import BODY_INDEX
+
+    none = np.zeros((1, LAYOUT.size)), np.zeros((1, LAYOUT.size), bool)
+    standing = lib.features[lib.index("Idle_Ready")].body_pos[0].copy()
+    folded = standing.copy()
+    folded[BODY_INDEX["head"], 2] = standing[0, 2] - 0.2
+    lying = _lying_on_the_back(standing)
+    assert fallen_poses(folded) and fallen_poses(lying)
+    u_stand, u_folded, u_lying = (float(upright(p[None], *none)[0]) for p in (standing, folded, lying))
+    assert u_stand == 1.0 and u_folded < 0.4 and u_lying < 0.4
+    ref, mask = np.zeros((1, LAYOUT.size)), preset("root")[None]
+    ref[0, LAYOUT.slices["root_z"]] = 0.2
+    assert upright(lying[None], ref, mask)[0] == 1.0
+
+
+@pytest.mark.parametrize("mask_name, pelvis_z, lies", [("root", 0.2, True), ("root", 0.9, False),
+                                                        ("keypoints", 0.2, True), ("keypoints", 0.9, False),
+                                                        ("proprio_fk", 0.2, True)])
+def test_a_directive_lies_down_by_its_given_pelvis_height(mask_name, pelvis_z, lies):
+    """Root height where given, else the pelvis's global position: masked values are zero, and
+    read as heights they made every keypoint directive lie down (its falls never ended an episode)."""
+    from mhc_core.sim.rewards import directive_lies_down
+
+    mask = preset(mask_name)[None]
+    ref = np.zeros((1, LAYOUT.size))
+    ref[0, LAYOUT.slices["root_z"]] = pelvis_z if mask[0, LAYOUT.slices["root_z"]].all() else 0.0
+    ref[0, LAYOUT.slices["global_pos"].start + 2] = pelvis_z if mask[0, LAYOUT.slices["global_pos"]].all() else 0.0
+    assert directive_lies_down(ref * mask, mask)[0] == lies
+    assert not directive_lies_down(np.zeros((1, LAYOUT.size)), np.zeros((1, LAYOUT.size), bool))[0]
+
+
+def test_the_upright_weight_adds_its_term_to_the_reward(lib):
+    from mhc_core.sim.rewards import RewardConfig, upright
+
+    def first_step(w):
+        e = MHCEnv(dataclasses.replace(SMALL, n_envs=2, rewards=RewardConfig(w_upright=w)), library=lib)
+        e.reset()
+        out = e.step(np.zeros((2, 31)))
+        u = upright(out.info["pre_reset_state"].body_pos, e.reference(0), e.mask)
+        e.close()
+        return out, u
+
+    off, _ = first_step(0.0)
+    on, u = first_step(0.3)
+    assert "upright" not in off.info["terms"]
+    np.testing.assert_allclose(on.info["terms"]["upright"], u)
+    np.testing.assert_allclose(on.reward, off.reward + 0.3 * u, atol=1e-6)
+
+
+def test_rising_frames_are_the_fall_clips_way_back_up(lib):
+    from mhc_core.motion.library import load_library
+    from mhc_core.sim.fallen import RISING_PELVIS, rising_frames
+
+    pool = rising_frames(lib)
+    lo, hi = RISING_PELVIS
+    assert len(pool.qpos) > 50 and ((pool.qpos[:, 2] >= lo) & (pool.qpos[:, 2] <= hi)).all()
+    # each is a frame after its clip's lowest pelvis: rising, not falling
+    for name in ("Fall_Backward", "Fall_Left"):
+        f = lib.features[lib.index(name)]
+        lowest = int(np.argmin(f.root_pos[:, 2]))
+        hits = [int(np.flatnonzero((f.qpos == q).all(1))[0]) for q in pool.qpos if (f.qpos == q).all(1).any()]
+        assert hits and min(hits) > lowest
+    with pytest.raises(ValueError, match="Fall_"):
+        rising_frames(load_library(("Idle_Ready", "WalkForward01")))
+
+
+def test_a_rising_start_turns_its_velocity_with_its_pose(lib):
+    from mhc_core.sim.fallen import rising_frames
+
+    pool = rising_frames(lib)
+    i = int(np.argmax(np.linalg.norm(pool.qvel[:, :2], axis=1)))
+    one = type(pool)(pool.qpos[i:i + 1], pool.qvel[i:i + 1])
+    q, v = one.sample(np.random.default_rng(3), (2.0, -1.0))
+    assert q[:2].tolist() == [2.0, -1.0] and q[2] == pool.qpos[i, 2]
+    # a yaw turn: the horizontal speed and the vertical velocity kept, the direction turned with the pelvis
+    assert np.linalg.norm(v[:2]) == pytest.approx(np.linalg.norm(pool.qvel[i, :2]))
+    assert v[2] == pytest.approx(pool.qvel[i, 2]) and not np.allclose(v[:2], pool.qvel[i, :2])
+    np.testing.assert_array_equal(v[3:], pool.qvel[i, 3:])
+
+
+def test_rising_start_prob_sets_the_share_of_fallen_starts_on_the_way_up(lib):
+    from mhc_core.sim.fallen import RISING_PELVIS
+
+    def pelvis_heights(prob):
+        e = MHCEnv(dataclasses.replace(SMALL, n_envs=64, fallen_init_prob=1.0, rising_start_prob=prob), library=lib)
+        e.reset()
+        z = e.physics.qpos[:, 2].copy()
+        e.close()
+        return z
+
+    rising = pelvis_heights(1.0)
+    assert ((rising >= RISING_PELVIS[0]) & (rising <= RISING_PELVIS[1])).all()
+    dropped = pelvis_heights(0.0)
+    assert (dropped < 0.6).all() and not np.allclose(np.sort(dropped), np.sort(rising))
+
+
 def test_same_seed_same_rollout(lib):
     def run():
         e = MHCEnv(dataclasses.replace(SMALL, fallen_init_prob=0.5), library=lib)

@@ -17,10 +17,10 @@ from mhc_core.directives.layout import LAYOUT, OBS_INDEX
 from mhc_core.motion.library import MotionLibrary, load_library
 from mhc_core.sim.actions import ActionConfig, ActionMap
 from mhc_core.sim.character import PhysicsConfig, build_model
-from mhc_core.sim.fallen import FallenPool
+from mhc_core.sim.fallen import FallenPool, rising_frames
 from mhc_core.sim.observations import OBS_STEP, PROPRIO_SIZE, directive_window, proprioception
 from mhc_core.sim.physics import BatchedPhysics, BodyState
-from mhc_core.sim.rewards import RewardConfig, energy_cost, term_scales, tracking_reward
+from mhc_core.sim.rewards import RewardConfig, energy_cost, term_scales, directive_lies_down, tracking_reward, upright
 from mhc_core.skeleton import BODY_INDEX, BODY_NAMES
 
 # Bodies allowed on the ground: feet, and the props' frames (the sword's is at its tip).
@@ -61,6 +61,9 @@ class EnvConfig:
     # about 15 minutes of training.
     bank_refresh: float = 1 / 64
     fallen_init_prob: float = 0.1
+    # Of the fallen starts, the share that start from a fall clip's frame on the way back up
+    # (fallen.rising_frames: a reverse curriculum) rather than a dropped pose. Needs fall clips.
+    rising_start_prob: float = 0.0
     getup_grace_steps: int = 90  # after a fallen start, falls do not terminate for this long
     max_fallen_steps: int = 10  # consecutive fallen steps before termination
     terminate_on_fall: bool = True
@@ -125,6 +128,7 @@ class MHCEnv:
         self.physics = BatchedPhysics(self.model, self.n, cfg.physics, cfg.nthread)
         self.action_map = ActionMap(self.model, cfg.actions)
         self.fallen_pool = FallenPool.get(self.model, cfg.physics) if cfg.fallen_init_prob > 0 else None
+        self.rising_pool = rising_frames(self.lib) if cfg.fallen_init_prob > 0 and cfg.rising_start_prob > 0 else None
         self.max_len = cfg.episode.length
         pad = self.max_len + max(cfg.window) + 1
         self.values = np.zeros((self.n, pad, LAYOUT.size), np.float32)
@@ -221,7 +225,9 @@ class MHCEnv:
             qpos[k], qvel[k] = start.qpos0, start.qvel0
             self.grace[i] = 0
             if self.fallen_pool is not None and self.rng.random() < self.cfg.fallen_init_prob:
-                qpos[k], qvel[k] = self.fallen_pool.sample(self.rng, start.qpos0[:2])
+                rising = self.rising_pool is not None and self.rng.random() < self.cfg.rising_start_prob
+                pool = self.rising_pool if rising else self.fallen_pool
+                qpos[k], qvel[k] = pool.sample(self.rng, start.qpos0[:2])
                 self.grace[i] = self.cfg.getup_grace_steps
         self._start_at(ids, qpos, qvel)
         self.episode_return[ids] = 0
@@ -304,11 +310,14 @@ class MHCEnv:
         else:
             track, terms, energy = np.zeros(self.n), {}, np.zeros(self.n)
         reward = self.cfg.rewards.w_track * track - energy
+        if self.cfg.compute_rewards and self.cfg.rewards.w_upright > 0:
+            terms["upright"] = upright(s.body_pos, ref_next, self.mask)
+            reward += self.cfg.rewards.w_upright * terms["upright"]
         reward[blown] = 0.0
         self.prev_actions = actions
 
         fallen = self.is_fallen(s)
-        ref_low = ref_next[:, LAYOUT.slices["root_z"]][:, 0] < 0.5  # the directive itself lies down
+        ref_low = directive_lies_down(ref_next, self.mask)
         self.fallen_steps = np.where(fallen & ~ref_low, self.fallen_steps + 1, 0)
         self.grace = np.maximum(self.grace - 1, 0)
         terminated = blown.copy()

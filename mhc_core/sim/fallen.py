@@ -15,6 +15,9 @@ from mhc_core.sim.character import PhysicsConfig
 POOL_SIZE = 256
 FALL_SECONDS = 2.5  # ASE's 150 physics steps at 60 Hz, then some time to settle
 POOL_SEED = 1234
+# m: the pelvis heights of rising_frames(): off the ground (the lowest frames are lying, what the
+# dropped pool already has) to where the clips are nearly up (they stand with the pelvis at ~0.7)
+RISING_PELVIS = (0.15, 0.6)
 
 
 def cache_dir() -> Path:
@@ -49,9 +52,30 @@ class FallenPool:
         i = int(rng.integers(len(self.qpos)))
         q, v = self.qpos[i].copy(), self.qvel[i].copy()
         yaw = rng.uniform(-np.pi, np.pi)
-        q[3:7] = R.to_wxyz(R.quat_mul(R.yaw_quat(yaw), R.from_wxyz(q[3:7])))
+        turn = R.yaw_quat(yaw)
+        q[3:7] = R.to_wxyz(R.quat_mul(turn, R.from_wxyz(q[3:7])))
         q[:2] = xy
+        v[:3] = R.quat_rotate(turn, v[:3])  # the free joint's linear velocity is in the world frame, its angular in the body's
         return q, v
+
+
+def rising_frames(lib, pelvis_range: tuple[float, float] = RISING_PELVIS) -> FallenPool:
+    """The fall clips' frames on the way back up, with their velocities: after each clip's lowest
+    pelvis, those with the pelvis within pelvis_range (m). Starting there is a reverse curriculum:
+    from a half-risen pose the rest of a get-up is short, and what the policy learns there reaches
+    back toward the ground."""
+    qpos, qvel = [], []
+    for name, f in zip(lib.names, lib.features):
+        if "Fall_" not in name:
+            continue
+        z = f.root_pos[:, 2]
+        after = np.arange(len(z)) > int(np.argmin(z))
+        keep = after & (z >= pelvis_range[0]) & (z <= pelvis_range[1])
+        qpos.append(f.qpos[keep])
+        qvel.append(f.qvel[keep])
+    if not qpos:
+        raise ValueError("rising starts need fall clips (Fall_*) in env.clips")
+    return FallenPool(np.concatenate(qpos), np.concatenate(qvel))
 
 
 def generate(model: mujoco.MjModel, cfg: PhysicsConfig, n: int = POOL_SIZE, seed: int = POOL_SEED) -> FallenPool:

@@ -14,6 +14,7 @@ import numpy as np
 from mhc_core import kernels
 from mhc_core.directives.layout import LAYOUT
 from mhc_core.sim.physics import BodyState
+from mhc_core.skeleton import BODY_INDEX
 
 # (term, directive field, error scale k, threshold that gates later terms)
 CASCADE = (
@@ -44,6 +45,25 @@ class RewardConfig:
     # folded over on all fours) scores 0.003 and gates every later term off, so that pose keeps the
     # height term alone and nothing leads away from it; a smaller k slopes the way up.
     facing_k: float = 2.0
+    # An ungated shaping term for getting up (0: off, as in the earlier runs): w_upright * upright()
+    # beside the tracking reward. Folded over on feet, sword and shield with the pelvis at a standing
+    # joystick directive's 0.73 m, the height term is 1, the facing term ~0 and it gates off the
+    # rest: a quarter of a full score under a root directive, and a way up that first lowers the
+    # pelvis loses reward (the height term halves 17 cm off). upright() pays for raising the head
+    # whatever the pelvis does.
+    w_upright: float = 0.0
+
+
+# upright(): half from the head's height over the pelvis, half from the head's height, each a ramp
+# between these (m). The ramps' tops sit below 99% of the non-fall clips' frames (head over pelvis:
+# 1st percentile 0.32; head: 5th percentile 1.0), so tracking a clip scores ~1 and the term's slope
+# is in the poses on the ground: folded over (head 0.2 m below the pelvis, head ~0.5 m) scores 0.2,
+# lying on the back ~0.2, sitting up ~0.8.
+UPRIGHT_OVER = (-0.2, 0.3)
+UPRIGHT_HEAD = (0.2, 0.9)
+# m: a directive whose pelvis is below this lies down itself (the fall clips): upright() is 1, and
+# the env does not count the humanoid's fall
+UPRIGHT_EXEMPT_BELOW = 0.5
 
 
 _TERMS = tuple(term for term, *_ in CASCADE)
@@ -89,6 +109,31 @@ def tracking_reward(s: BodyState, ref: np.ndarray, mask: np.ndarray,
     total = np.where(given & passing, r, 0.0).sum(1)
     terms = np.where(given, r, np.nan)
     return total / np.maximum(given.sum(1), 1), {term: terms[:, j] for j, term in enumerate(_TERMS)}
+
+
+def _ramp(x: np.ndarray, lo_hi: tuple[float, float]) -> np.ndarray:
+    lo, hi = lo_hi
+    return np.clip((x - lo) / (hi - lo), 0.0, 1.0)
+
+
+def upright(body_pos: np.ndarray, ref: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """(N,) in [0, 1]: how far each humanoid (world body positions (N, 17, 3)) is up off the ground,
+    1 where its directive (rows (N, D) under mask) has the pelvis below UPRIGHT_EXEMPT_BELOW."""
+    head, pelvis = body_pos[:, BODY_INDEX["head"], 2], body_pos[:, 0, 2]
+    u = 0.5 * _ramp(head - pelvis, UPRIGHT_OVER) + 0.5 * _ramp(head, UPRIGHT_HEAD)
+    return np.where(directive_lies_down(ref, mask), 1.0, u)
+
+
+_ROOT_Z = LAYOUT.slices["root_z"].start
+_PELVIS_GLOBAL_Z = LAYOUT.slices["global_pos"].start + 2  # body 0's z
+
+
+def directive_lies_down(ref: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """(N,) whether each directive row puts the pelvis below UPRIGHT_EXEMPT_BELOW: its root height
+    where given, else its pelvis's global position where given, else no. (Masked values are zero:
+    read unmasked, a directive without root height would always be lying down.)"""
+    z = np.where(mask[:, _ROOT_Z], ref[:, _ROOT_Z], np.where(mask[:, _PELVIS_GLOBAL_Z], ref[:, _PELVIS_GLOBAL_Z], np.inf))
+    return z < UPRIGHT_EXEMPT_BELOW
 
 
 def energy_cost(actions: np.ndarray, prev_actions: np.ndarray, torque: np.ndarray, cfg: RewardConfig) -> np.ndarray:
