@@ -5,8 +5,9 @@ checkpoint. Not a test.
 
 Each seed draws `n` fallen poses and runs `mhc eval stage1`'s get-up check on them (a standing
 joystick directive for 5 s; up: the pelvis above 0.7 m in a pose that is not down, at some step).
-`got_up` counts those; `ended_up` counts the trials whose last pose has the head above the pelvis
-by env.HEAD_OVER_PELVIS, which a humanoid folded over on feet, sword and shield does not.
+`got_up` counts those; `ended_up` counts the trials whose last pose is not down (env.fallen_poses;
+until session 10 it asked only for the head env.HEAD_OVER_PELVIS above the pelvis, which a humanoid
+folded over on feet, sword and shield does not have).
 """
 from __future__ import annotations
 
@@ -19,7 +20,6 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 
 from mhc_core.evaluation.stage1 import _getup  # noqa: E402
 from mhc_core.executor import MHCExecutor  # noqa: E402
-from mhc_core.sim.env import HEAD_OVER_PELVIS  # noqa: E402
 
 
 def main() -> None:
@@ -32,7 +32,7 @@ def main() -> None:
     for ck in args.checkpoints:
         cases = [c for s in seeds for c in _getup(MHCExecutor(ck, n=args.n, seed=s), s)["cases"]]
         print(json.dumps({"checkpoint": ck, "trials": len(cases), "got_up": sum(c["got_up"] for c in cases),
-                          "ended_up": sum(c["end_head_over_pelvis_m"] > HEAD_OVER_PELVIS for c in cases)}), flush=True)
+                          "ended_up": sum(c["ended_up"] for c in cases)}), flush=True)
 
 
 if __name__ == "__main__":

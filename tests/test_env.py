@@ -222,6 +222,35 @@ def test_the_upright_weight_adds_its_term_to_the_reward(lib):
     np.testing.assert_allclose(on.reward, off.reward + 0.3 * u, atol=1e-6)
 
 
+def test_down_under_a_standing_directive_scores_no_tracking_when_so_configured(lib):
+    """track_when_down: False zeroes the tracking reward of a humanoid down while its directive
+    stands, and of no other: one standing, one lying under the same standing directive, one lying
+    under a fall clip's lying frame."""
+    from mhc_core.sim.rewards import RewardConfig
+
+    stand = hold_directive(lib, *BALANCED, 40)
+    fall = lib.features[lib.index("Fall_Backward")]
+    lying = int(np.argmin(fall.root_pos[:, 2]))
+    lie = hold_directive(lib, "Fall_Backward", lying, 40)
+
+    def first_step(track_when_down):
+        e = MHCEnv(dataclasses.replace(SMALL, n_envs=3, auto_reset=False,
+                                       rewards=RewardConfig(track_when_down=track_when_down)), library=lib)
+        e.reset()
+        for i, d in enumerate((stand, stand, lie)):
+            e.set_directive(i, d)
+        e.place(np.arange(3), np.stack([stand.qpos[0], lie.qpos[0], lie.qpos[0]]), np.zeros((3, 37)))
+        out = e.step(np.zeros((3, 31)))
+        e.close()
+        return out
+
+    on, off = first_step(True), first_step(False)
+    assert on.info["fallen"].tolist() == [False, True, True]
+    assert on.info["track"][1] > 0.0 and off.info["track"][1] == 0.0
+    np.testing.assert_array_equal(off.info["track"][[0, 2]], on.info["track"][[0, 2]])
+    assert off.info["track"][2] > 0.0
+
+
 def test_rising_frames_are_the_fall_clips_way_back_up(lib):
     from mhc_core.motion.library import load_library
     from mhc_core.sim.fallen import RISING_PELVIS, rising_frames

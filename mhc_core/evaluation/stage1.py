@@ -165,7 +165,9 @@ def _backward_upper(clips=BACKWARD_UPPER_CLIPS, heights=(STAND_HEIGHT, 0.55), sp
 
 def _getup(ex: MHCExecutor, seed: int) -> dict:
     """Up: the pelvis above 0.7 m in a pose that is not down (env.fallen_poses: the head above
-    the pelvis, nothing but the feet and props on the ground) at some step within 5 s."""
+    the pelvis, nothing but the feet and props on the ground) at some step within 5 s. Each case
+    also says whether the last pose is not down (`ended_up`): a humanoid up for a moment and down
+    again got up by the first rule alone."""
     ex.reset_batch(poses=["fallen"] * ex.n, seed=seed)
     ex.execute_batch([joystick(0.0, 0.0, seconds=6)] * ex.n, 5.0)
     up, cases = [], []
@@ -173,9 +175,10 @@ def _getup(ex: MHCExecutor, seed: int) -> dict:
         body = _body_positions(ex, np.array(t.qpos))
         up.append(bool(((body[:, 0, 2] > 0.7) & ~fallen_poses(body)).any()))
         # where it ended: a pelvis at standing height with the head below it is folded over
-        cases.append({"got_up": up[-1], "end_pelvis_m": float(body[-1, 0, 2]),
+        cases.append({"got_up": up[-1], "ended_up": bool(~fallen_poses(body[-1])), "end_pelvis_m": float(body[-1, 0, 2]),
                       "end_head_over_pelvis_m": float(body[-1, BODY_INDEX["head"], 2] - body[-1, 0, 2])})
-    return {"episodes": ex.n, "got_up_rate": float(np.mean(up)), "cases": cases}
+    return {"episodes": ex.n, "got_up_rate": float(np.mean(up)),
+            "ended_up_rate": float(np.mean([c["ended_up"] for c in cases])), "cases": cases}
 
 
 def stage1_checks(checkpoint=None, seed: int = 0, n: int = 8, stay_up_episodes: int = 20,

@@ -304,8 +304,12 @@ class MHCEnv:
         # A fallen start's path waits for it: it starts from where the humanoid is once up
         in_grace = self.grace > 0
         self.path_xy[in_grace] = s.body_pos[in_grace, 0, :2]
+        fallen = self.is_fallen(s)
+        ref_low = directive_lies_down(ref_next, self.mask)
         if self.cfg.compute_rewards:
             track, terms = tracking_reward(s, ref_next, self.mask, self._reward_k)
+            if not self.cfg.rewards.track_when_down:
+                track = np.where(fallen & ~ref_low, 0.0, track)
             energy = energy_cost(actions, self.prev_actions, s.actuator_force, self.cfg.rewards)
         else:
             track, terms, energy = np.zeros(self.n), {}, np.zeros(self.n)
@@ -316,8 +320,6 @@ class MHCEnv:
         reward[blown] = 0.0
         self.prev_actions = actions
 
-        fallen = self.is_fallen(s)
-        ref_low = directive_lies_down(ref_next, self.mask)
         self.fallen_steps = np.where(fallen & ~ref_low, self.fallen_steps + 1, 0)
         self.grace = np.maximum(self.grace - 1, 0)
         terminated = blown.copy()

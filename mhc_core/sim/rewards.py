@@ -52,6 +52,12 @@ class RewardConfig:
     # pelvis loses reward (the height term halves 17 cm off). upright() pays for raising the head
     # whatever the pelvis does.
     w_upright: float = 0.0
+    # False: a humanoid down (env.fallen_poses) while its directive stands scores no tracking reward,
+    # so that down, upright() alone slopes the way up. With w_upright 0.3 the folded pose scores 0.07
+    # instead of 0.19 (under a root directive: the height term's 0.125 and 0.3 x upright()'s 0.22),
+    # below kneeling on the fall clips' way up (upright() 0.45-0.7: 0.13-0.21); standing scores
+    # 0.3 + 0.5 x track.
+    track_when_down: bool = True
 
 
 # upright(): half from the head's height over the pelvis, half from the head's height, each a ramp
