@@ -251,6 +251,20 @@ def test_down_under_a_standing_directive_scores_no_tracking_when_so_configured(l
     assert off.info["track"][2] > 0.0
 
 
+def test_a_fallen_start_counts_as_up_again_once_the_pelvis_is_up_in_a_pose_not_down(lib):
+    env = MHCEnv(dataclasses.replace(SMALL, n_envs=2, fallen_init_prob=1.0, terminate_on_drift=False), library=lib)
+    env.reset()
+    assert env.fallen_start.all() and not env.got_up.any()
+    stand = hold_directive(lib, *BALANCED, 300)
+    env.set_directive(0, stand)
+    env.place([0], stand.qpos[:1], np.zeros((1, 37)))  # as if it had got up
+    env.step(np.zeros((2, 31)))
+    assert env.got_up.tolist() == [True, False]
+    state = env.get_state()
+    assert state["got_up"].tolist() == [True, False] and state["fallen_start"].all()
+    env.close()
+
+
 def test_rising_frames_are_the_fall_clips_way_back_up(lib):
     from mhc_core.motion.library import load_library
     from mhc_core.sim.fallen import RISING_PELVIS, rising_frames

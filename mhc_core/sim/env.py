@@ -33,6 +33,7 @@ FALL_HEIGHT = {name: (0.3 if name == "head" else 0.15) for name in BODY_NAMES if
 # get-up trials in `mhc eval stage1` end that way. Every frame of the 82 clips that do not fall
 # keeps the head 0.22 m or more above the pelvis.
 HEAD_OVER_PELVIS = 0.1
+GOT_UP_PELVIS = 0.7  # m: up again after a fallen start, the pelvis above this in a pose not down
 _FALL_IDS = np.array([BODY_INDEX[b] for b in FALL_HEIGHT])
 _FALL_H = np.array(list(FALL_HEIGHT.values()))
 _HEAD = BODY_INDEX["head"]
@@ -144,6 +145,8 @@ class MHCEnv:
         self.t = np.zeros(self.n, np.int64)
         self.fallen_steps = np.zeros(self.n, np.int64)
         self.grace = np.zeros(self.n, np.int64)
+        self.fallen_start = np.zeros(self.n, bool)  # this episode started down
+        self.got_up = np.zeros(self.n, bool)  # ... and has been up since (GOT_UP_PELVIS)
         self.prev_actions = np.zeros((self.n, self.model.nu), np.float32)
         self.path_xy = np.zeros((self.n, 2))  # where the directive's given root velocities lead (world xy)
         self.labels = [""] * self.n
@@ -157,7 +160,8 @@ class MHCEnv:
         self.physics.close()
 
     # -- resumable state -------------------------------------------------------------------
-    _ARRAYS = ("values", "mask", "length", "t", "fallen_steps", "grace", "prev_actions", "episode_return", "path_xy")
+    _ARRAYS = ("values", "mask", "length", "t", "fallen_steps", "grace", "prev_actions", "episode_return", "path_xy",
+               "fallen_start", "got_up")
 
     def get_state(self) -> dict:
         """Everything needed to continue bit-for-bit (the bank is stored as its seeds; every
@@ -224,11 +228,13 @@ class MHCEnv:
                 self._directive_written(i, self.max_len, start.mask, start.label)
             qpos[k], qvel[k] = start.qpos0, start.qvel0
             self.grace[i] = 0
+            self.fallen_start[i] = self.got_up[i] = False
             if self.fallen_pool is not None and self.rng.random() < self.cfg.fallen_init_prob:
                 rising = self.rising_pool is not None and self.rng.random() < self.cfg.rising_start_prob
                 pool = self.rising_pool if rising else self.fallen_pool
                 qpos[k], qvel[k] = pool.sample(self.rng, start.qpos0[:2])
                 self.grace[i] = self.cfg.getup_grace_steps
+                self.fallen_start[i] = True
         self._start_at(ids, qpos, qvel)
         self.episode_return[ids] = 0
         self._place_rows(self.t + self._lookahead)
@@ -321,6 +327,7 @@ class MHCEnv:
         self.prev_actions = actions
 
         self.fallen_steps = np.where(fallen & ~ref_low, self.fallen_steps + 1, 0)
+        self.got_up |= self.fallen_start & ~fallen & (s.body_pos[:, 0, 2] > GOT_UP_PELVIS)
         self.grace = np.maximum(self.grace - 1, 0)
         terminated = blown.copy()
         if self.cfg.terminate_on_fall:
@@ -340,6 +347,8 @@ class MHCEnv:
             info["episode_return"] = self.episode_return[ids].copy()
             info["episode_length"] = self.t[ids].copy()
             info["episode_terminated"] = terminated[ids].copy()
+            info["episode_fallen_start"] = self.fallen_start[ids].copy()
+            info["episode_got_up"] = self.got_up[ids].copy()
             self._reset_ids(ids)
             # Only the reset rows changed: read and observe those alone.
             fresh = self.physics.read(ids)

@@ -64,7 +64,7 @@ class RewardConfig:
 # between these (m). The ramps' tops sit below 99% of the non-fall clips' frames (head over pelvis:
 # 1st percentile 0.32; head: 5th percentile 1.0), so tracking a clip scores ~1 and the term's slope
 # is in the poses on the ground: folded over (head 0.2 m below the pelvis, head ~0.5 m) scores 0.2,
-# lying on the back ~0.2, sitting up ~0.8.
+# lying on the back ~0.2, kneeling on the fall clips' way up 0.45-0.7.
 UPRIGHT_OVER = (-0.2, 0.3)
 UPRIGHT_HEAD = (0.2, 0.9)
 # m: a directive whose pelvis is below this lies down itself (the fall clips): upright() is 1, and

@@ -10,7 +10,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 PANELS = (("track", "mean tracking reward per step"), ("episode_length", "episode length (steps)"),
-          ("eval_mpjpe_mm", "quick-eval MPJPE (mm)"), ("eval_success", "quick-eval success"))
+          ("eval_mpjpe_mm", "quick-eval MPJPE (mm)"), ("eval_success", "quick-eval success"),
+          ("getup_rate", "fallen starts up again (pelvis > 0.7 m)"))
 
 
 def read_curve(path: Path) -> dict[str, list[float]]:

@@ -25,7 +25,7 @@ from mhc_core.training.storage import RolloutStorage
 from mhc_core.training.style import StyleReward
 
 CSV_FIELDS = ("iteration", "samples", "wall_s", "samples_per_s", "reward", "track", "style", "episode_length",
-              "fall_rate", "approx_kl", "clip_frac", "lr", "value_loss", "eval_success", "eval_mpjpe_mm", "blowups")
+              "fall_rate", "getup_rate", "approx_kl", "clip_frac", "lr", "value_loss", "eval_success", "eval_mpjpe_mm", "blowups")
 
 
 class Trainer:
@@ -110,16 +110,19 @@ class Trainer:
                     self._tb.add_scalar(k, v, self.samples)
         path = self.run_dir / "progress.csv"
         new = not path.is_file()
+        # a run resumed from before a column was added keeps its file's columns
+        fields = CSV_FIELDS if new else path.open().readline().strip().split(",")
         with open(path, "a", newline="") as f:
-            w = csv.DictWriter(f, CSV_FIELDS)
+            w = csv.DictWriter(f, fields)
             if new:
                 w.writeheader()
-            w.writerow({k: row.get(k, "") for k in CSV_FIELDS})
+            w.writerow({k: row.get(k, "") for k in fields})
 
     # -- one iteration ---------------------------------------------------------------------
     def collect(self) -> dict:
         cfg, env, model = self.cfg, self.env, self.model
         ep_len, falls, episodes, track, style = [], 0, 0, [], []
+        fallen_starts, got_up = 0, 0
         obs = torch.from_numpy(self.obs)
         bootstrap = []  # (step, humanoids, final observations) of directives that ended
         for t in range(cfg.ppo.steps_per_env):
@@ -141,6 +144,8 @@ class Trainer:
                 ep_len += list(out.info["episode_length"])
                 falls += int(out.info["episode_terminated"].sum())
                 episodes += len(out.info["episode_length"])
+                fallen_starts += int(out.info["episode_fallen_start"].sum())
+                got_up += int(out.info["episode_got_up"].sum())
         self.obs = obs.numpy()
         with torch.no_grad():
             self.storage.set_values(model.value)
@@ -154,7 +159,8 @@ class Trainer:
         model.norm.update(self.storage.obs.reshape(-1, self.storage.obs.shape[-1]))
         self.storage.compute_gae(last_v, cfg.ppo.gamma, cfg.ppo.lam)
         return {"reward": float(self.storage.rewards.mean()), "track": float(np.mean(track)), "style": float(np.mean(style)) if style else "",
-                "episode_length": float(np.mean(ep_len)) if ep_len else "", "fall_rate": falls / max(episodes, 1)}
+                "episode_length": float(np.mean(ep_len)) if ep_len else "", "fall_rate": falls / max(episodes, 1),
+                "getup_rate": got_up / fallen_starts if fallen_starts else ""}
 
     def train(self, progress: bool = True) -> Path:
         cfg = self.cfg
