@@ -219,6 +219,8 @@ def test_blending_two_policies_interpolates_every_weight(tmp_path):
         model, env_cfg, meta = blend_policies(tmp_path / "p0.pt", tmp_path / "p1.pt", w)
         for name, value in model.state_dict().items():
             expected = (1 - w) * models[0][name] + w * models[1][name]
+            if name == "log_std":
+                continue  # the same here, and not a weight: the next test
             assert torch.allclose(value, expected, atol=1e-6), name
         assert env_cfg == cfg.env and meta["blend"]["weight"] == w
     result = CliRunner().invoke(main, ["blend", str(tmp_path / "p0.pt"), str(tmp_path / "p1.pt"), "--weight", "0.5",
@@ -229,3 +231,19 @@ def test_blending_two_policies_interpolates_every_weight(tmp_path):
     save_policy(other, cfg.env, tmp_path / "other.pt")
     with pytest.raises(CheckpointError, match="only the same network blends"):
         blend_policies(tmp_path / "p0.pt", tmp_path / "other.pt", 0.5)
+
+
+def test_a_blend_keeps_the_second_policys_exploration_noise(tmp_path):
+    """A fine-tune that explored with another network.log_std still blends with its start; the
+    noise is the second's, not interpolated (the deployed policy acts by its mean)."""
+    from mhc_core.training.checkpoint import blend_policies, save_policy
+    from mhc_core.training.networks import ActorCritic
+
+    cfg = _small(8 * 16)
+    for k, log_std in enumerate((-2.9, -2.3)):
+        torch.manual_seed(k)
+        save_policy(ActorCritic(cfg.env.obs_size, 31, dataclasses.replace(cfg.network, log_std=log_std)), cfg.env,
+                    tmp_path / f"p{k}.pt")
+    model, _, _ = blend_policies(tmp_path / "p0.pt", tmp_path / "p1.pt", 0.5)
+    assert torch.allclose(model.log_std, torch.full_like(model.log_std, -2.3))
+    assert model.cfg.log_std == -2.3

@@ -64,19 +64,21 @@ def blend_policies(first: str | Path, second: str | Path, weight: float) -> tupl
     """The policy whose every weight and normaliser statistic is (1 - weight) * first's + weight *
     second's (WiSE-FT's interpolation of a model with its own fine-tune: along the line between
     the two, a fine-tune's new skills can come at less cost to the old ones). Both must be the same
-    network over the same observations and actions; the blend keeps second's env configuration."""
+    network over the same observations and actions; the blend keeps second's env configuration and
+    exploration noise (network.log_std: not a weight, and the deployed policy acts by its mean)."""
     if not 0.0 <= weight <= 1.0:
         raise CheckpointError(f"blend weight must be in [0, 1], got {weight}")
     a, env_a, meta_a = load_policy(first)
     b, env_b, meta_b = load_policy(second)
-    if a.cfg != b.cfg or (a.obs_size, a.n_actions) != (b.obs_size, b.n_actions):
+    if dataclasses.replace(a.cfg, log_std=b.cfg.log_std) != b.cfg or (a.obs_size, a.n_actions) != (b.obs_size, b.n_actions):
         raise CheckpointError(f"{second}: network {b.cfg} ({b.obs_size} -> {b.n_actions}) is not {first}'s "
                               f"{a.cfg} ({a.obs_size} -> {a.n_actions}): only the same network blends")
     for field in ("physics", "actions", "window"):
         if getattr(env_a, field) != getattr(env_b, field):
             raise CheckpointError(f"{second}: env.{field} differs from {first}'s: the policies act in different worlds")
     sa, sb = a.state_dict(), b.state_dict()
-    b.load_state_dict({k: torch.lerp(sa[k], sb[k], weight) if sb[k].is_floating_point() else sb[k] for k in sb})
+    b.load_state_dict({k: torch.lerp(sa[k], sb[k], weight) if sb[k].is_floating_point() and k != "log_std" else sb[k]
+                       for k in sb})
     meta = {"blend": {"first": str(first), "second": str(second), "weight": weight},
             "samples": meta_b.get("samples"), "first_meta": meta_a, "second_meta": meta_b}
     return b, env_b, meta

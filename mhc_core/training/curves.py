@@ -25,12 +25,12 @@ def read_curve(path: Path) -> dict[str, list[float]]:
 
 def plot_curves(paths: list[Path], out: Path, x: str = "wall_s") -> Path:
     fig, axes = plt.subplots(1, len(PANELS), figsize=(4.2 * len(PANELS), 3.4))
-    for p in paths:
+    for i, p in enumerate(paths):
         c = read_curve(p)
         for ax, (key, title) in zip(axes, PANELS):
             pts = [(a, b) for a, b in zip(c[x], c[key]) if b == b]
-            if pts:
-                ax.plot(*zip(*pts), label=Path(p).stem, lw=1.2)
+            if pts:  # one colour a file in every panel, also where an older file lacks a column
+                ax.plot(*zip(*pts), label=Path(p).stem, lw=1.2, color=f"C{i % 10}")
             ax.set_title(title, fontsize=9)
             ax.set_xlabel("wall-clock s" if x == "wall_s" else "samples", fontsize=8)
     axes[0].legend(fontsize=7)
