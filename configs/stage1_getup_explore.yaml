@@ -1,4 +1,4 @@
-# Curriculum step 17: step 16 (configs/stage1_getup_down.yaml) exploring with twice the action
+# Curriculum step 17: step 16 (configs/stage1_getup_down.yaml) exploring with 1.8 times the action
 # noise, log_std -2.3 (-2.9: std 0.055 of the action range, 0.17 rad on a 3-DoF joint's absolute
 # target). In 4.0M samples step 16 raised upright() at the end of its get-up trials (0.22 -> 0.35-0.45
 # at snapshot 500) but got up no more often (0-2 of 32 at every 100th snapshot; from rising frames 5

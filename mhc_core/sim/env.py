@@ -20,7 +20,7 @@ from mhc_core.sim.character import PhysicsConfig, build_model
 from mhc_core.sim.fallen import FallenPool, rising_frames
 from mhc_core.sim.observations import OBS_STEP, PROPRIO_SIZE, directive_window, proprioception
 from mhc_core.sim.physics import BatchedPhysics, BodyState
-from mhc_core.sim.rewards import RewardConfig, energy_cost, term_scales, directive_lies_down, tracking_reward, upright
+from mhc_core.sim.rewards import RewardConfig, directive_lies_down, energy_cost, term_scales, tracking_reward, upright
 from mhc_core.skeleton import BODY_INDEX, BODY_NAMES
 
 # Bodies allowed on the ground: feet, and the props' frames (the sword's is at its tip).
