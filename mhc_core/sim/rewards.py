@@ -61,8 +61,8 @@ class RewardConfig:
 
 
 # upright(): half from the head's height over the pelvis, half from the head's height, each a ramp
-# between these (m). The ramps' tops sit below 99% of the non-fall clips' frames (head over pelvis:
-# 1st percentile 0.32; head: 5th percentile 1.0), so tracking a clip scores ~1 and the term's slope
+# between these (m). The ramps' tops sit low (head over pelvis: the non-fall clips' 1st percentile is
+# 0.32; head: 5th percentile 1.0): 97.9% of those clips' frames score 1, so the term's slope
 # is in the poses on the ground: folded over (head 0.2 m below the pelvis, head ~0.5 m) scores 0.2,
 # lying on the back ~0.2, kneeling on the fall clips' way up 0.45-0.7.
 UPRIGHT_OVER = (-0.2, 0.3)

@@ -111,7 +111,11 @@ class Trainer:
         path = self.run_dir / "progress.csv"
         new = not path.is_file()
         # a run resumed from before a column was added keeps its file's columns
-        fields = CSV_FIELDS if new else path.open().readline().strip().split(",")
+        if new:
+            fields = CSV_FIELDS
+        else:
+            with open(path) as f:
+                fields = f.readline().strip().split(",")
         with open(path, "a", newline="") as f:
             w = csv.DictWriter(f, fields)
             if new:
