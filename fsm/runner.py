@@ -155,7 +155,8 @@ def run_batch(machine: Machine, executor: Any, catalog: Catalog,
 
 def summarize(machine: Machine, records: Sequence[EpisodeRecord]) -> dict[str, Any]:
     successes = [r for r in records if r.success]
-    entered = [set(r.states_entered()) for r in records]
+    episodes = [r.summary() for r in records]
+    entered = [set(e["states_entered"]) for e in episodes]
     return {
         "machine": machine.name,
         "success_rate": len(successes) / len(records) if records else 0.0,
@@ -166,7 +167,7 @@ def summarize(machine: Machine, records: Sequence[EpisodeRecord]) -> dict[str, A
         # the fraction of episodes that entered each state at least once
         "entered_rate": {state: sum(state in e for e in entered) / len(records)
                          for state in sorted(set().union(*entered))},
-        "episodes": [r.summary() for r in records],
+        "episodes": episodes,
     }
 
 

@@ -172,20 +172,20 @@ def test_upright_is_one_for_clip_frames_and_low_on_the_ground(lib):
     """The get-up term: ~1 for any standing clip frame, low folded over or lying, and 1 whatever
     the pose when the directive's pelvis lies down (a fall clip's frame)."""
     from mhc_core.sim.env import fallen_poses
-    from mhc_core.sim.rewards import upright
+    from mhc_core.sim.rewards import directive_lies_down, upright
     from mhc_core.skeleton import BODY_INDEX
 
-    none = np.zeros((1, LAYOUT.size)), np.zeros((1, LAYOUT.size), bool)
+    none = directive_lies_down(np.zeros((1, LAYOUT.size)), np.zeros((1, LAYOUT.size), bool))
     standing = lib.features[lib.index("Idle_Ready")].body_pos[0].copy()
     folded = standing.copy()
     folded[BODY_INDEX["head"], 2] = standing[0, 2] - 0.2
     lying = _lying_on_the_back(standing)
     assert fallen_poses(folded) and fallen_poses(lying)
-    u_stand, u_folded, u_lying = (float(upright(p[None], *none)[0]) for p in (standing, folded, lying))
+    u_stand, u_folded, u_lying = (float(upright(p[None], none)[0]) for p in (standing, folded, lying))
     assert u_stand == 1.0 and u_folded < 0.4 and u_lying < 0.4
     ref, mask = np.zeros((1, LAYOUT.size)), preset("root")[None]
     ref[0, LAYOUT.slices["root_z"]] = 0.2
-    assert upright(lying[None], ref, mask)[0] == 1.0
+    assert upright(lying[None], directive_lies_down(ref, mask))[0] == 1.0
 
 
 @pytest.mark.parametrize("mask_name, pelvis_z, lies", [("root", 0.2, True), ("root", 0.9, False),
@@ -205,13 +205,13 @@ def test_a_directive_lies_down_by_its_given_pelvis_height(mask_name, pelvis_z, l
 
 
 def test_the_upright_weight_adds_its_term_to_the_reward(lib):
-    from mhc_core.sim.rewards import RewardConfig, upright
+    from mhc_core.sim.rewards import RewardConfig, directive_lies_down, upright
 
     def first_step(w):
         e = MHCEnv(dataclasses.replace(SMALL, n_envs=2, rewards=RewardConfig(w_upright=w)), library=lib)
         e.reset()
         out = e.step(np.zeros((2, 31)))
-        u = upright(out.info["pre_reset_state"].body_pos, e.reference(0), e.mask)
+        u = upright(out.info["pre_reset_state"].body_pos, directive_lies_down(e.reference(0), e.mask))
         e.close()
         return out, u
 

@@ -21,7 +21,7 @@ from mhc_core.directives.layout import LAYOUT
 from mhc_core.directives.masks import preset
 from mhc_core.evaluation.metrics import episode_metrics
 from mhc_core.executor import MHCExecutor
-from mhc_core.sim.env import GOT_UP_PELVIS, fallen_poses
+from mhc_core.sim.env import fallen_poses, up_again
 from mhc_core.skeleton import BODY_INDEX
 
 ROOT_FOLLOW_CLIPS = ("WalkForward01", "WalkLeft01", "WalkBackward01", "RunForward")
@@ -173,7 +173,7 @@ def _getup(ex: MHCExecutor, seed: int) -> dict:
     up, cases = [], []
     for t in ex.trajectories:
         body = _body_positions(ex, np.array(t.qpos))
-        up.append(bool(((body[:, 0, 2] > GOT_UP_PELVIS) & ~fallen_poses(body)).any()))
+        up.append(bool(up_again(body, fallen_poses(body)).any()))
         # where it ended: a pelvis at standing height with the head below it is folded over
         cases.append({"got_up": up[-1], "ended_up": bool(~fallen_poses(body[-1])), "end_pelvis_m": float(body[-1, 0, 2]),
                       "end_head_over_pelvis_m": float(body[-1, BODY_INDEX["head"], 2] - body[-1, 0, 2])})

@@ -40,6 +40,12 @@ _HEAD = BODY_INDEX["head"]
 _DRIFT_FIELDS = np.array([LAYOUT.slices[f].start for f in ("root_xy", "root_linvel", "global_pos")])
 
 
+def up_again(body_pos: np.ndarray, fallen: np.ndarray) -> np.ndarray:
+    """Whether each pose (..., 17, 3), down or not by `fallen` (fallen_poses'), counts as up after
+    a fall: not down, the pelvis above GOT_UP_PELVIS."""
+    return ~fallen & (body_pos[..., 0, 2] > GOT_UP_PELVIS)
+
+
 def fallen_poses(body_pos: np.ndarray) -> np.ndarray:
     """Whether each pose (..., 17, 3 world body positions) is down: a body other than the feet
     and props near the ground, the pelvis low, or the head not above the pelvis."""
@@ -321,13 +327,13 @@ class MHCEnv:
             track, terms, energy = np.zeros(self.n), {}, np.zeros(self.n)
         reward = self.cfg.rewards.w_track * track - energy
         if self.cfg.compute_rewards and self.cfg.rewards.w_upright > 0:
-            terms["upright"] = upright(s.body_pos, ref_next, self.mask)
+            terms["upright"] = upright(s.body_pos, ref_low)
             reward += self.cfg.rewards.w_upright * terms["upright"]
         reward[blown] = 0.0
         self.prev_actions = actions
 
         self.fallen_steps = np.where(fallen & ~ref_low, self.fallen_steps + 1, 0)
-        self.got_up |= self.fallen_start & ~fallen & (s.body_pos[:, 0, 2] > GOT_UP_PELVIS)
+        self.got_up |= self.fallen_start & up_again(s.body_pos, fallen)
         self.grace = np.maximum(self.grace - 1, 0)
         terminated = blown.copy()
         if self.cfg.terminate_on_fall:

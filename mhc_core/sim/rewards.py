@@ -43,7 +43,8 @@ class RewardConfig:
     energy_clip: float = 25.0
     # The facing term's k (CASCADE's default, 2.0): at k = 2 a pelvis tilted 1.7 rad (a body
     # folded over on all fours) scores 0.003 and gates every later term off, so that pose keeps the
-    # height term alone and nothing leads away from it; a smaller k slopes the way up.
+    # height term alone. A smaller k slopes the facing term toward standing, though at 0.5 it did
+    # not lead off the pose (curriculum step 14, model card); w_upright below does.
     facing_k: float = 2.0
     # An ungated shaping term for getting up (0: off, as in the earlier runs): w_upright * upright()
     # beside the tracking reward. Folded over on feet, sword and shield with the pelvis at a standing
@@ -122,12 +123,13 @@ def _ramp(x: np.ndarray, lo_hi: tuple[float, float]) -> np.ndarray:
     return np.clip((x - lo) / (hi - lo), 0.0, 1.0)
 
 
-def upright(body_pos: np.ndarray, ref: np.ndarray, mask: np.ndarray) -> np.ndarray:
+def upright(body_pos: np.ndarray, lying: np.ndarray) -> np.ndarray:
     """(N,) in [0, 1]: how far each humanoid (world body positions (N, 17, 3)) is up off the ground,
-    1 where its directive (rows (N, D) under mask) has the pelvis below UPRIGHT_EXEMPT_BELOW."""
+    1 where its directive lies down itself (`lying`: directive_lies_down's, which the env has at
+    hand for its fall count)."""
     head, pelvis = body_pos[:, BODY_INDEX["head"], 2], body_pos[:, 0, 2]
     u = 0.5 * _ramp(head - pelvis, UPRIGHT_OVER) + 0.5 * _ramp(head, UPRIGHT_HEAD)
-    return np.where(directive_lies_down(ref, mask), 1.0, u)
+    return np.where(lying, 1.0, u)
 
 
 _ROOT_Z = LAYOUT.slices["root_z"].start
