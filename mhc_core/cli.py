@@ -192,7 +192,10 @@ def curves(csvs, out, x_axis):
     """Plot training learning curves (progress.csv files) side by side into one PNG."""
     from mhc_core.training.curves import plot_curves
 
-    click.echo(f"wrote {plot_curves([Path(c) for c in csvs], Path(out), x_axis)}")
+    try:
+        click.echo(f"wrote {plot_curves([Path(c) for c in csvs], Path(out), x_axis)}")
+    except (KeyError, ValueError) as exc:  # not a learning-curve CSV
+        raise click.ClickException(str(exc))
 
 
 # --------------------------------------------------------------------------------------- bench
@@ -302,10 +305,11 @@ def bench_executor_cmd(seconds, checkpoint, as_json):
 @click.option("--resume", is_flag=True, help="continue from <out>/resume.pt where it stopped")
 @click.option("--smoke", is_flag=True, help="the tiny configuration (configs/smoke.yaml): under a minute")
 def train(config_path, out, resume, smoke):
-    """Train the MHC with PPO; checkpoints, CSV learning curve and TensorBoard logs in the run directory."""
+    """Train the MHC with PPO (or distil it from teachers, distill:); checkpoints, CSV learning curve and TensorBoard logs in the run directory."""
     from mhc_core import config as config_io
+    from mhc_core.training.checkpoint import CheckpointError
     from mhc_core.training.config import TrainConfig
-    from mhc_core.training.runner import Trainer
+    from mhc_core.training.runner import trainer_for
 
     if smoke:
         config_path = config_path or str(paths.REPO_ROOT / "configs" / "smoke.yaml")
@@ -316,7 +320,10 @@ def train(config_path, out, resume, smoke):
     except config_io.ConfigError as exc:
         raise click.ClickException(str(exc))
     run_dir = Path(out or paths.REPO_ROOT / "runs" / cfg.run.name)
-    trainer = Trainer(cfg, run_dir, resume=resume)
+    try:
+        trainer = trainer_for(cfg, run_dir, resume=resume)
+    except CheckpointError as exc:
+        raise click.ClickException(str(exc))
     trainer.train()
     click.echo(f"run directory: {run_dir}")
 

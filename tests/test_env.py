@@ -258,8 +258,12 @@ def test_a_fallen_start_counts_as_up_again_once_the_pelvis_is_up_in_a_pose_not_d
     stand = hold_directive(lib, *BALANCED, 300)
     env.set_directive(0, stand)
     env.place([0], stand.qpos[:1], np.zeros((1, 37)))  # as if it had got up
+    assert env.down.all()
     env.step(np.zeros((2, 31)))
     assert env.got_up.tolist() == [True, False]
+    assert env.down.tolist() == [False, True]
+    env.fallen_steps[0] = 1  # down again after getting up: on the ground now
+    assert env.down.all()
     state = env.get_state()
     assert state["got_up"].tolist() == [True, False] and state["fallen_start"].all()
     env.close()

@@ -169,6 +169,12 @@ class MHCEnv:
     _ARRAYS = ("values", "mask", "length", "t", "fallen_steps", "grace", "prev_actions", "episode_return", "path_xy",
                "fallen_start", "got_up")
 
+    @property
+    def down(self) -> np.ndarray:
+        """(N,) the humanoids on the ground now (the fall rule, under a directive that is not lying
+        down), or whose fallen start is not up again yet."""
+        return (self.fallen_start & ~self.got_up) | (self.fallen_steps > 0)
+
     def get_state(self) -> dict:
         """Everything needed to continue bit-for-bit (the bank is stored as its seeds; every
         episode's rows are placed first, the numbers they would have had)."""

@@ -60,6 +60,11 @@ def load_policy(path: str | Path) -> tuple[ActorCritic, EnvConfig, dict]:
     return model, env_cfg, ck.get("meta", {})
 
 
+def world_differences(a: EnvConfig, b: EnvConfig) -> list[str]:
+    """The env fields, of those that give an action and an observation their meaning, in which a and b differ."""
+    return [field for field in ("physics", "actions", "window") if getattr(a, field) != getattr(b, field)]
+
+
 def blend_policies(first: str | Path, second: str | Path, weight: float) -> tuple[ActorCritic, EnvConfig, dict]:
     """The policy whose every weight and normaliser statistic is (1 - weight) * first's + weight *
     second's (WiSE-FT's interpolation of a model with its own fine-tune: along the line between
@@ -73,9 +78,9 @@ def blend_policies(first: str | Path, second: str | Path, weight: float) -> tupl
     if dataclasses.replace(a.cfg, log_std=b.cfg.log_std) != b.cfg or (a.obs_size, a.n_actions) != (b.obs_size, b.n_actions):
         raise CheckpointError(f"{second}: network {b.cfg} ({b.obs_size} -> {b.n_actions}) is not {first}'s "
                               f"{a.cfg} ({a.obs_size} -> {a.n_actions}): only the same network blends")
-    for field in ("physics", "actions", "window"):
-        if getattr(env_a, field) != getattr(env_b, field):
-            raise CheckpointError(f"{second}: env.{field} differs from {first}'s: the policies act in different worlds")
+    differ = world_differences(env_a, env_b)
+    if differ:
+        raise CheckpointError(f"{second}: env.{differ[0]} differs from {first}'s: the policies act in different worlds")
     sa, sb = a.state_dict(), b.state_dict()
     b.load_state_dict({k: torch.lerp(sa[k], sb[k], weight) if sb[k].is_floating_point() and k != "log_std" else sb[k]
                        for k in sb})

@@ -4,6 +4,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from mhc_core.sim.env import EnvConfig
+from mhc_core.training.distill import DistillConfig
 from mhc_core.training.networks import NetworkConfig
 from mhc_core.training.ppo import PPOConfig
 from mhc_core.training.style import StyleConfig
@@ -38,3 +39,4 @@ class TrainConfig:
     ppo: PPOConfig = PPOConfig()
     run: RunConfig = RunConfig()
     style: StyleConfig = StyleConfig()  # off by default: r = w_track r_track - energy
+    distill: DistillConfig = DistillConfig()  # off by default; with a teacher, DAgger replaces PPO

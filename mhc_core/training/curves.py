@@ -11,7 +11,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 PANELS = (("track", "mean tracking reward per step"), ("episode_length", "episode length (steps)"),
           ("eval_mpjpe_mm", "quick-eval MPJPE (mm)"), ("eval_success", "quick-eval success"),
-          ("getup_rate", "fallen starts up again (pelvis > 0.7 m)"))
+          ("getup_rate", "fallen starts up again (pelvis > 0.7 m)"),
+          ("distill_loss", "distillation loss (squared action error)"))
 
 
 def read_curve(path: Path) -> dict[str, list[float]]:
@@ -23,17 +24,26 @@ def read_curve(path: Path) -> dict[str, list[float]]:
     return out
 
 
+def panels_with_data(curves: list[dict[str, list[float]]]) -> list[tuple[str, str]]:
+    """The panels some curve has a value for (a PPO run logs no distillation loss, and older files
+    lack later columns)."""
+    return [(k, t) for k, t in PANELS if any(v == v for c in curves for v in c[k])]
+
+
 def plot_curves(paths: list[Path], out: Path, x: str = "wall_s") -> Path:
-    fig, axes = plt.subplots(1, len(PANELS), figsize=(4.2 * len(PANELS), 3.4))
-    for i, p in enumerate(paths):
-        c = read_curve(p)
-        for ax, (key, title) in zip(axes, PANELS):
+    curves = [read_curve(p) for p in paths]
+    panels = panels_with_data(curves)
+    if not panels:
+        raise ValueError(f"{', '.join(map(str, paths))}: no row has a value in any of {[k for k, _ in PANELS]}")
+    fig, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 3.4), squeeze=False)
+    for i, (p, c) in enumerate(zip(paths, curves)):
+        for ax, (key, title) in zip(axes[0], panels):
             pts = [(a, b) for a, b in zip(c[x], c[key]) if b == b]
             if pts:  # one colour a file in every panel, also where an older file lacks a column
                 ax.plot(*zip(*pts), label=Path(p).stem, lw=1.2, color=f"C{i % 10}")
             ax.set_title(title, fontsize=9)
             ax.set_xlabel("wall-clock s" if x == "wall_s" else "samples", fontsize=8)
-    axes[0].legend(fontsize=7)
+    axes[0][0].legend(fontsize=7)
     fig.tight_layout()
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, dpi=110)

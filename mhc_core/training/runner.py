@@ -1,4 +1,5 @@
-"""The training loop, top to bottom: collect -> GAE -> PPO update -> log -> evaluate -> save.
+"""The training loop, top to bottom: collect -> GAE -> PPO update -> log -> evaluate -> save (or,
+distilling from teachers, collect labels -> regress on them: DistillTrainer).
 
 Resumable bit-for-bit: `resume.pt` holds the model, optimiser, environment state (physics,
 directives, the directive bank as seeds), and every RNG; it is written at iteration boundaries.
@@ -19,13 +20,34 @@ from mhc_core.evaluation.quick import QuickEval
 from mhc_core.sim.env import MHCEnv
 from mhc_core.training.checkpoint import CheckpointError, atomic_save, load_policy, save_policy
 from mhc_core.training.config import TrainConfig
+from mhc_core.training.distill import LabelBuffer, Teachers, distill_update
 from mhc_core.training.networks import ActorCritic
 from mhc_core.training.ppo import ppo_update
 from mhc_core.training.storage import RolloutStorage
 from mhc_core.training.style import StyleReward
 
 CSV_FIELDS = ("iteration", "samples", "wall_s", "samples_per_s", "reward", "track", "style", "episode_length",
-              "fall_rate", "getup_rate", "approx_kl", "clip_frac", "lr", "value_loss", "eval_success", "eval_mpjpe_mm", "blowups")
+              "fall_rate", "getup_rate", "approx_kl", "clip_frac", "lr", "value_loss", "eval_success", "eval_mpjpe_mm", "blowups",
+              "distill_loss", "distill_loss_down", "down_frac")
+
+
+class EpisodeTally:
+    """The episodes that ended during a rollout: lengths, falls, and fallen starts up again."""
+
+    def __init__(self):
+        self.lengths, self.falls, self.fallen_starts, self.got_up = [], 0, 0, 0
+
+    def add(self, info: dict) -> None:
+        if "episode_length" in info:
+            self.lengths += list(info["episode_length"])
+            self.falls += int(info["episode_terminated"].sum())
+            self.fallen_starts += int(info["episode_fallen_start"].sum())
+            self.got_up += int(info["episode_got_up"].sum())
+
+    def row(self) -> dict:
+        return {"episode_length": float(np.mean(self.lengths)) if self.lengths else "",
+                "fall_rate": self.falls / max(len(self.lengths), 1),
+                "getup_rate": self.got_up / self.fallen_starts if self.fallen_starts else ""}
 
 
 class Trainer:
@@ -36,7 +58,7 @@ class Trainer:
         torch.manual_seed(cfg.run.seed)
         self.env = MHCEnv(dataclasses.replace(cfg.env, seed=cfg.run.seed))
         self.model = ActorCritic(cfg.env.obs_size, self.env.model.nu, cfg.network)
-        self.opt = torch.optim.Adam(self.model.parameters(), lr=cfg.ppo.lr)
+        self.opt = self._optimizer()
         self.generator = torch.Generator().manual_seed(cfg.run.seed)
         self.style = StyleReward(cfg.style, self.env.lib, self.env.n, seed=cfg.run.seed)
         self.storage = RolloutStorage(cfg.ppo.steps_per_env, self.env.n, cfg.env.obs_size, self.env.model.nu)
@@ -55,12 +77,22 @@ class Trainer:
         self.model.log_std.fill_(cfg.network.log_std)
         (self.run_dir / "config.json").write_text(json.dumps(dataclasses.asdict(cfg), indent=2))
 
+    def _optimizer(self) -> torch.optim.Optimizer:
+        return torch.optim.Adam(self.model.parameters(), lr=self.cfg.ppo.lr)
+
     # -- persistence -----------------------------------------------------------------------
     def _save_resume(self) -> None:
         atomic_save({"model": self.model.state_dict(), "opt": self.opt.state_dict(), "env": self.env.get_state(),
                      "torch_rng": torch.get_rng_state(), "generator": self.generator.get_state(),
                      "iteration": self.iteration, "samples": self.samples, "wall": self.wall,
-                     "best_success": self.best_success, "style": self.style.state_dict()}, self.run_dir / "resume.pt")
+                     "best_success": self.best_success, "style": self.style.state_dict(), **self._extra_state()},
+                    self.run_dir / "resume.pt")
+
+    def _extra_state(self) -> dict:
+        return {}
+
+    def _load_extra_state(self, ck: dict) -> None:
+        pass
 
     def _load_resume(self) -> None:
         ck = torch.load(self.run_dir / "resume.pt", map_location="cpu", weights_only=False)
@@ -73,6 +105,7 @@ class Trainer:
         self.best_success = ck["best_success"]
         if "style" in ck:
             self.style.load_state_dict(ck["style"])
+        self._load_extra_state(ck)
         self.obs = self.env.observe()
         self._truncate_log()
 
@@ -125,8 +158,7 @@ class Trainer:
     # -- one iteration ---------------------------------------------------------------------
     def collect(self) -> dict:
         cfg, env, model = self.cfg, self.env, self.model
-        ep_len, falls, episodes, track, style = [], 0, 0, [], []
-        fallen_starts, got_up = 0, 0
+        tally, track, style = EpisodeTally(), [], []
         obs = torch.from_numpy(self.obs)
         bootstrap = []  # (step, humanoids, final observations) of directives that ended
         for t in range(cfg.ppo.steps_per_env):
@@ -144,12 +176,7 @@ class Trainer:
             self.storage.add(obs, action, logp, reward, done)
             obs = torch.from_numpy(out.obs)
             track.append(out.info["track"].mean())
-            if "episode_length" in out.info:
-                ep_len += list(out.info["episode_length"])
-                falls += int(out.info["episode_terminated"].sum())
-                episodes += len(out.info["episode_length"])
-                fallen_starts += int(out.info["episode_fallen_start"].sum())
-                got_up += int(out.info["episode_got_up"].sum())
+            tally.add(out.info)
         self.obs = obs.numpy()
         with torch.no_grad():
             self.storage.set_values(model.value)
@@ -162,9 +189,13 @@ class Trainer:
             last_v = model.value(obs)
         model.norm.update(self.storage.obs.reshape(-1, self.storage.obs.shape[-1]))
         self.storage.compute_gae(last_v, cfg.ppo.gamma, cfg.ppo.lam)
-        return {"reward": float(self.storage.rewards.mean()), "track": float(np.mean(track)), "style": float(np.mean(style)) if style else "",
-                "episode_length": float(np.mean(ep_len)) if ep_len else "", "fall_rate": falls / max(episodes, 1),
-                "getup_rate": got_up / fallen_starts if fallen_starts else ""}
+        return {"reward": float(self.storage.rewards.mean()), "track": float(np.mean(track)),
+                "style": float(np.mean(style)) if style else "", **tally.row()}
+
+    def update(self) -> dict:
+        row = ppo_update(self.model, self.opt, self.storage, self.cfg.ppo, self.generator)
+        row.update(self.style.update())
+        return row
 
     def train(self, progress: bool = True) -> Path:
         cfg = self.cfg
@@ -176,8 +207,7 @@ class Trainer:
             torch.set_num_threads(cfg.run.rollout_torch_threads)
             row = self.collect()
             torch.set_num_threads(cfg.run.torch_threads)
-            row.update(ppo_update(self.model, self.opt, self.storage, cfg.ppo, self.generator))
-            row.update(self.style.update())
+            row.update(self.update())
             self.iteration += 1
             self.samples += per_iter
             self.wall += time.time() - t0
@@ -205,3 +235,49 @@ class Trainer:
         save_policy(self.model, cfg.env, self.run_dir / "policy.pt", {"iteration": self.iteration, "samples": self.samples})
         bar.close()
         return self.run_dir
+
+
+class DistillTrainer(Trainer):
+    """The same loop with DAgger in place of PPO (training/distill.py): the student's rollout states,
+    labelled by its teachers, train its actor; the critic and the normaliser stay as initialised."""
+
+    def __init__(self, cfg: TrainConfig, run_dir: str | Path, resume: bool = False):
+        if not cfg.distill.enabled:
+            raise ValueError("DistillTrainer needs distill.walk_teacher")
+        self.teachers = Teachers(cfg.distill, cfg.env)
+        self.buffer = LabelBuffer(cfg.distill.buffer, cfg.env.obs_size, self.teachers.walk.n_actions)
+        super().__init__(cfg, run_dir, resume)
+
+    def _optimizer(self) -> torch.optim.Optimizer:
+        return torch.optim.Adam(self.model.actor.parameters(), lr=self.cfg.distill.lr)
+
+    def _extra_state(self) -> dict:
+        return {"labels": self.buffer.state_dict()}
+
+    def _load_extra_state(self, ck: dict) -> None:
+        self.buffer.load_state_dict(ck["labels"])
+
+    def collect(self) -> dict:
+        env, tally, track, reward, down_steps = self.env, EpisodeTally(), [], [], 0
+        obs = torch.from_numpy(self.obs)
+        for _ in range(self.cfg.ppo.steps_per_env):
+            down = env.down  # on the ground, or a fallen start not up yet: the get-up teacher's
+            down_steps += int(down.sum())
+            self.buffer.add(obs, self.teachers.label(obs, down), torch.from_numpy(down))
+            action, _ = self.model.act(obs)
+            out = env.step(action.numpy())
+            obs = torch.from_numpy(out.obs)
+            reward.append(out.reward.mean())
+            track.append(out.info["track"].mean())
+            tally.add(out.info)
+        self.obs = obs.numpy()
+        return {"reward": float(np.mean(reward)), "track": float(np.mean(track)), "style": "",
+                "down_frac": down_steps / (self.cfg.ppo.steps_per_env * env.n), **tally.row()}
+
+    def update(self) -> dict:
+        return distill_update(self.model, self.opt, self.buffer, self.cfg.distill, self.generator)
+
+
+def trainer_for(cfg: TrainConfig, run_dir: str | Path, resume: bool = False) -> Trainer:
+    """The PPO trainer, or the distilling one where the config names a teacher."""
+    return (DistillTrainer if cfg.distill.enabled else Trainer)(cfg, run_dir, resume)

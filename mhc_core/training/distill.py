@@ -1,0 +1,126 @@
+"""Distillation with DAgger: the student acts, the teacher each state belongs to labels it with its
+action mean, and the student's actor regresses on the labels aggregated over recent iterations.
+
+Why: PPO fine-tunes that learnt to get up (curriculum steps 17-18) walked worse than the shipped
+checkpoint, and blending their weights with it lost the get-up (model card, session 10). Regression
+on the student's own states can hold both skills in one network: the walking teacher labels every
+state but those of a fallen start, which the get-up teacher labels until the humanoid is up again
+(env.up_again). MaskedMimic distils its masked controller from a teacher with DAgger in the same way.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+from torch import nn
+
+from mhc_core.sim.env import EnvConfig
+from mhc_core.training.checkpoint import CheckpointError, load_policy, world_differences
+from mhc_core.training.networks import ActorCritic
+
+
+@dataclass(frozen=True)
+class DistillConfig:
+    walk_teacher: str | None = None  # a policy checkpoint; set, the run distils instead of running PPO
+    getup_teacher: str | None = None  # labels the states where env.down (None: walk_teacher does)
+    lr: float = 5e-5
+    buffer: int = 32768  # samples kept (DAgger's aggregate, a ring: the oldest go first)
+    minibatch: int = 4096
+    updates: int = 8  # minibatch steps per iteration
+    max_grad_norm: float = 1.0
+
+    @property
+    def enabled(self) -> bool:
+        return self.walk_teacher is not None
+
+    def __post_init__(self):
+        if self.getup_teacher is not None and self.walk_teacher is None:
+            raise ValueError("distill.getup_teacher needs distill.walk_teacher (which labels the other states)")
+        if not 0 < self.minibatch <= self.buffer:
+            raise ValueError(f"distill.minibatch must be in (0, buffer={self.buffer}], got {self.minibatch}")
+
+
+class LabelBuffer:
+    """The last `capacity` (observation, teacher action, labelled by the get-up teacher) triples."""
+
+    def __init__(self, capacity: int, obs_size: int, n_actions: int):
+        self.obs = torch.zeros(capacity, obs_size)
+        self.target = torch.zeros(capacity, n_actions)
+        self.down = torch.zeros(capacity, dtype=torch.bool)
+        self.size, self.pos = 0, 0
+
+    def add(self, obs: torch.Tensor, target: torch.Tensor, down: torch.Tensor) -> None:
+        capacity = len(self.obs)
+        idx = (self.pos + torch.arange(len(obs))) % capacity
+        self.obs[idx], self.target[idx], self.down[idx] = obs, target, down
+        self.pos = int((self.pos + len(obs)) % capacity)
+        self.size = min(capacity, self.size + len(obs))
+
+    def sample(self, batch: int, generator: torch.Generator) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        idx = torch.randint(self.size, (batch,), generator=generator)
+        return self.obs[idx], self.target[idx], self.down[idx]
+
+    def state_dict(self) -> dict:
+        n = self.size
+        return {"obs": self.obs[:n].clone(), "target": self.target[:n].clone(), "down": self.down[:n].clone(),
+                "pos": self.pos}
+
+    def load_state_dict(self, state: dict) -> None:
+        n = len(state["obs"])
+        if n > len(self.obs) or state["target"].shape[1:] != self.target.shape[1:]:
+            raise CheckpointError(f"a label buffer of {n} x {tuple(state['obs'].shape[1:])} does not fit this run's "
+                                  f"{len(self.obs)} x {tuple(self.obs.shape[1:])} (distill.buffer changed?)")
+        self.obs[:n], self.target[:n], self.down[:n] = state["obs"], state["target"], state["down"]
+        self.size, self.pos = n, int(state["pos"])
+
+
+def load_teacher(path: str, env_cfg: EnvConfig, field: str) -> ActorCritic:
+    """A teacher policy, checked to act in the student's world on the student's observations."""
+    teacher, teacher_env, _ = load_policy(path)
+    if teacher.obs_size != env_cfg.obs_size:
+        raise CheckpointError(f"{path}: distill.{field} observes {teacher.obs_size} values, this run {env_cfg.obs_size}")
+    differ = world_differences(teacher_env, env_cfg)
+    if differ:
+        raise CheckpointError(f"{path}: distill.{field} was trained with other env.{', env.'.join(differ)}: "
+                              "its actions mean something else here")
+    return teacher
+
+
+class Teachers:
+    def __init__(self, cfg: DistillConfig, env_cfg: EnvConfig):
+        self.walk = load_teacher(cfg.walk_teacher, env_cfg, "walk_teacher")
+        self.getup = load_teacher(cfg.getup_teacher, env_cfg, "getup_teacher") if cfg.getup_teacher else None
+
+    @torch.inference_mode()
+    def label(self, obs: torch.Tensor, down: np.ndarray) -> torch.Tensor:
+        """Each row's teacher action mean: the get-up teacher's where `down` (N,) is set."""
+        if self.getup is None or not down.any():
+            return self.walk.act_mean(obs).clone()
+        rows = torch.from_numpy(down)
+        out = torch.empty(len(obs), self.walk.n_actions)
+        out[rows] = self.getup.act_mean(obs[rows])
+        if not rows.all():
+            out[~rows] = self.walk.act_mean(obs[~rows])
+        return out
+
+
+def distill_update(model: ActorCritic, opt: torch.optim.Optimizer, buffer: LabelBuffer, cfg: DistillConfig,
+                   generator: torch.Generator) -> dict[str, float]:
+    """`cfg.updates` minibatch steps of the actor's mean toward the teachers' (squared error summed
+    over actions). The normaliser stays the student's own: the teachers normalise for themselves.
+    Logs the loss, and apart the loss over the get-up teacher's labels (how far the get-up is learnt)."""
+    total, down_total, down_n = 0.0, 0.0, 0
+    for _ in range(cfg.updates):
+        obs, target, down = buffer.sample(cfg.minibatch, generator)
+        err = (model.act_mean(obs) - target).pow(2).sum(-1)
+        loss = err.mean()
+        opt.zero_grad(set_to_none=True)
+        loss.backward()
+        nn.utils.clip_grad_norm_(model.actor.parameters(), cfg.max_grad_norm)
+        opt.step()
+        total += loss.item()
+        down_total += err.detach()[down].sum().item()
+        down_n += int(down.sum())
+    return {"distill_loss": total / cfg.updates, "distill_loss_down": down_total / down_n if down_n else "",
+            "lr": opt.param_groups[0]["lr"]}

@@ -1,0 +1,105 @@
+import csv
+import dataclasses
+
+import numpy as np
+import pytest
+import torch
+
+from mhc_core import config as config_io
+from mhc_core.paths import REPO_ROOT
+from mhc_core.training.checkpoint import CheckpointError, load_policy, save_policy
+from mhc_core.training.config import TrainConfig
+from mhc_core.training.distill import DistillConfig, LabelBuffer, Teachers
+from mhc_core.training.networks import ActorCritic
+from mhc_core.training.runner import DistillTrainer, trainer_for
+
+SMOKE = config_io.load(TrainConfig, REPO_ROOT / "configs" / "smoke.yaml")
+N_ACTIONS = 31
+
+
+def _teacher(path, seed, env_cfg=SMOKE.env, scale=0.3):
+    """A policy whose actions are far from a fresh student's (whose head starts near zero)."""
+    torch.manual_seed(seed)
+    model = ActorCritic(env_cfg.obs_size, N_ACTIONS, SMOKE.network)
+    torch.nn.init.normal_(model.actor.head.weight, std=scale / 8)
+    save_policy(model, env_cfg, path)
+    return path
+
+
+def _distill_cfg(tmp_path, iterations, **distill):
+    teacher = _teacher(tmp_path / "teacher.pt", seed=1)
+    run = dataclasses.replace(SMOKE.run, max_samples=iterations * 8 * 16, save_every=2, eval_every=100)
+    env = dataclasses.replace(SMOKE.env, n_envs=8)
+    ppo = dataclasses.replace(SMOKE.ppo, steps_per_env=16)
+    d = DistillConfig(walk_teacher=str(teacher), buffer=512, minibatch=128, updates=4, lr=1e-3, **distill)
+    return dataclasses.replace(SMOKE, run=run, env=env, ppo=ppo, distill=d)
+
+
+def test_the_label_buffer_keeps_the_last_samples_and_round_trips():
+    buf = LabelBuffer(5, 2, 1)
+    buf.add(torch.arange(6.).reshape(3, 2), torch.tensor([[0.], [1.], [2.]]), torch.tensor([True, False, True]))
+    buf.add(torch.arange(6., 14.).reshape(4, 2), torch.tensor([[3.], [4.], [5.], [6.]]), torch.tensor([False] * 4))
+    assert buf.size == 5 and sorted(buf.target[:, 0].tolist()) == [2., 3., 4., 5., 6.]
+    obs, target, down = buf.sample(50, torch.Generator().manual_seed(0))
+    assert torch.equal(obs[:, 0], 2 * target[:, 0])  # triples stay together
+    assert torch.equal(down, target[:, 0] == 2)
+    again = LabelBuffer(5, 2, 1)
+    again.load_state_dict(buf.state_dict())
+    assert torch.equal(again.obs, buf.obs) and torch.equal(again.down, buf.down)
+    assert again.pos == buf.pos and again.size == buf.size
+    with pytest.raises(CheckpointError, match="does not fit"):
+        LabelBuffer(4, 2, 1).load_state_dict(buf.state_dict())
+
+
+def test_down_states_get_the_getup_teachers_label(tmp_path):
+    walk, getup = _teacher(tmp_path / "w.pt", 1), _teacher(tmp_path / "g.pt", 2)
+    teachers = Teachers(DistillConfig(walk_teacher=str(walk), getup_teacher=str(getup)), SMOKE.env)
+    obs = torch.randn(6, SMOKE.env.obs_size)
+    down = np.array([True, False, False, True, False, False])
+    labels = teachers.label(obs, down)
+    with torch.no_grad():
+        w, g = load_policy(walk)[0].act_mean(obs), load_policy(getup)[0].act_mean(obs)
+    close = dict(atol=1e-6)  # a matmul's rounding moves with the batch it is in
+    assert torch.allclose(labels[down], g[down], **close) and torch.allclose(labels[~down], w[~down], **close)
+    assert not torch.allclose(w, g, atol=1e-2)
+    assert torch.allclose(teachers.label(obs, np.zeros(6, bool)), w, **close)
+
+
+def test_a_teacher_from_another_world_is_a_clear_error(tmp_path):
+    other = dataclasses.replace(SMOKE.env, actions=dataclasses.replace(SMOKE.env.actions, residual_scale=0.25))
+    assert other.actions != SMOKE.env.actions
+    path = _teacher(tmp_path / "other.pt", 1, env_cfg=other)
+    with pytest.raises(CheckpointError, match=r"other.pt: distill.getup_teacher was trained with other env.actions"):
+        Teachers(DistillConfig(walk_teacher=str(_teacher(tmp_path / "w.pt", 1)), getup_teacher=str(path)), SMOKE.env)
+    with pytest.raises(ValueError, match="getup_teacher needs distill.walk_teacher"):
+        DistillConfig(getup_teacher=str(path))
+
+
+def test_distilling_brings_the_student_to_its_teacher(tmp_path):
+    cfg = _distill_cfg(tmp_path, 12)
+    trainer = trainer_for(cfg, tmp_path / "run")
+    assert isinstance(trainer, DistillTrainer)
+    critic = {k: v.clone() for k, v in trainer.model.critic.state_dict().items()}
+    trainer.train(progress=False)
+    with open(tmp_path / "run" / "progress.csv") as f:
+        loss = [float(r["distill_loss"]) for r in csv.DictReader(f)]
+    assert loss[-1] < 0.2 * loss[0], loss
+    teacher = load_policy(cfg.distill.walk_teacher)[0]
+    obs = torch.from_numpy(trainer.obs)
+    with torch.no_grad():
+        gap = (trainer.model.act_mean(obs) - teacher.act_mean(obs)).pow(2).sum(-1).mean()
+        start = teacher.act_mean(obs).pow(2).sum(-1).mean()  # a fresh student's actions are ~0
+    assert gap < 0.2 * start, (gap, start)
+    assert all(torch.equal(v, trainer.model.critic.state_dict()[k]) for k, v in critic.items())
+
+
+def test_distilling_resumes_bit_for_bit(tmp_path):
+    DistillTrainer(_distill_cfg(tmp_path, 6), tmp_path / "straight").train(progress=False)
+    DistillTrainer(_distill_cfg(tmp_path, 2), tmp_path / "split").train(progress=False)
+    DistillTrainer(_distill_cfg(tmp_path, 6), tmp_path / "split", resume=True).train(progress=False)
+    a = torch.load(tmp_path / "straight" / "resume.pt", weights_only=False)
+    b = torch.load(tmp_path / "split" / "resume.pt", weights_only=False)
+    assert a["iteration"] == b["iteration"] == 6
+    for k in a["model"]:
+        assert torch.equal(a["model"][k], b["model"][k]), k
+    assert torch.equal(a["labels"]["obs"], b["labels"]["obs"])
