@@ -6,6 +6,8 @@
 # crouched x 1/2 joystick_upper) and learnt nothing of it in 6M samples. Here it is ~7% (0.6 x 0.4
 # x 0.45 x 2/3) and backward-with-upper-body ~16%; the sword clips that drive the upper body are
 # drawn 3x as often. Forward stays 40% of commands; clip episodes (slashes, taunts, falls) 40%.
+# runs/checkpoint_efd500a.pt: step 6 at 11.8M, the checkpoint shipped then (`git show
+# efd500a:checkpoints/mhc_policy.pt > runs/checkpoint_efd500a.pt`).
 env:
   n_envs: 128
   nthread: 2
@@ -28,4 +30,4 @@ env:
 network: {log_std: -2.9}
 ppo: {steps_per_env: 32, epochs: 5, minibatch: 1024, lr: 0.0002, desired_kl: 0.01}
 run: {name: stage1_a2, max_wall_s: 9000, save_every: 10, eval_every: 10, eval_clips: 16, eval_steps: 150,
-      snapshot_every: 150, torch_threads: 2, init_from: checkpoints/mhc_policy.pt}  # step 6 at 11.8M samples
+      snapshot_every: 150, torch_threads: 2, init_from: runs/checkpoint_efd500a.pt}  # step 6 at 11.8M samples

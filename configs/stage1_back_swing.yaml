@@ -6,6 +6,8 @@
 # step, so the 0.027 that held the adaptive step at lr_min (1e-5) is the updates' own, with the
 # policy's small fixed std (exp(-2.9) = 0.055: a 0.0023 shift of each of 31 action means gives 0.027).
 # Blend its snapshots with the warm start (mhc blend) to keep what the warm start had.
+# runs/checkpoint_7528316.pt: the checkpoint shipped in sessions 8-10 (`git show
+# 7528316:checkpoints/mhc_policy.pt > runs/checkpoint_7528316.pt`).
 env:
   n_envs: 128
   nthread: 2
@@ -27,4 +29,4 @@ env:
 network: {log_std: -2.9}
 ppo: {steps_per_env: 32, epochs: 5, minibatch: 1024, lr: 0.00002}
 run: {name: stage1_back_swing, max_wall_s: 5400, save_every: 10, eval_every: 10, eval_clips: 16, eval_steps: 150,
-      snapshot_every: 50, torch_threads: 2, init_from: checkpoints/mhc_policy.pt}
+      snapshot_every: 50, torch_threads: 2, init_from: runs/checkpoint_7528316.pt}

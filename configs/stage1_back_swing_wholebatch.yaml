@@ -2,6 +2,8 @@
 # (5 steps an iteration instead of 20) and the KL target back on, which at 4,096 samples a step
 # holds the lr near 2e-5 (bench/ppo_start_kl.py: approx_kl 0.013, clip fraction 0.17 there; 1,024-
 # sample minibatches at 2e-5: 0.031 and 0.36). Same warm start and episode mix as step 12.
+# runs/checkpoint_7528316.pt: the checkpoint shipped in sessions 8-10 (`git show
+# 7528316:checkpoints/mhc_policy.pt > runs/checkpoint_7528316.pt`).
 env:
   n_envs: 128
   nthread: 2
@@ -23,4 +25,4 @@ env:
 network: {log_std: -2.9}
 ppo: {steps_per_env: 32, epochs: 5, minibatch: 4096, lr: 0.00002, desired_kl: 0.01, lr_min: 0.000001, lr_max: 0.0002}
 run: {name: stage1_back_swing_wholebatch, max_wall_s: 5400, save_every: 10, eval_every: 10, eval_clips: 16, eval_steps: 150,
-      snapshot_every: 50, torch_threads: 2, init_from: checkpoints/mhc_policy.pt}
+      snapshot_every: 50, torch_threads: 2, init_from: runs/checkpoint_7528316.pt}

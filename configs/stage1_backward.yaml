@@ -3,6 +3,8 @@
 # told to back up toward a goal crouched while swinging (FSM A2) it walks forward, away from it:
 # backward-and-crouched commands were 2% of step 6's (14% backward x 15% crouched). Here a
 # quarter of the commands go backward and 3 in 10 are crouched (7.5% both); the rest as step 6.
+# runs/checkpoint_efd500a.pt: step 6 at 11.8M, the checkpoint shipped then (`git show
+# efd500a:checkpoints/mhc_policy.pt > runs/checkpoint_efd500a.pt`).
 env:
   n_envs: 128
   nthread: 2
@@ -23,4 +25,4 @@ env:
 network: {log_std: -2.9}
 ppo: {steps_per_env: 32, epochs: 5, minibatch: 1024, lr: 0.0002, desired_kl: 0.01}
 run: {name: stage1_backward, max_wall_s: 9000, save_every: 10, eval_every: 10, eval_clips: 16, eval_steps: 150,
-      torch_threads: 2, init_from: checkpoints/mhc_policy.pt}  # step 6 at 11.8M samples
+      torch_threads: 2, init_from: runs/checkpoint_efd500a.pt}  # step 6 at 11.8M samples

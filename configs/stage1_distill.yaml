@@ -8,6 +8,8 @@
 # checkpoints/mhc_policy.pt), kept its walk and got up in 4-5 of 32 trials at 0.4-0.8M samples.
 # Fallen starts at 0.3 (half from the fall clips' rising frames) so that a fifth or so of the
 # labels are get-up ones; otherwise step 19's episodes. The reward is only logged.
+# runs/checkpoint_7528316.pt: the checkpoint shipped in sessions 8-10 (`git show
+# 7528316:checkpoints/mhc_policy.pt > runs/checkpoint_7528316.pt`).
 env:
   n_envs: 128
   nthread: 2
@@ -31,7 +33,7 @@ env:
     joystick: {prob: 0.55, direction_probs: [0.5, 0.3, 0.1, 0.1], crouch_prob: 0.25}
 network: {log_std: -2.9}
 ppo: {steps_per_env: 32}  # the rollout's length; no PPO update runs
-distill: {walk_teacher: checkpoints/mhc_policy.pt, getup_teacher: runs/stage1_getup_sharpen/snapshots/policy_000750.pt,
+distill: {walk_teacher: runs/checkpoint_7528316.pt, getup_teacher: runs/stage1_getup_sharpen/snapshots/policy_000750.pt,
           lr: 0.0001, buffer: 65536, minibatch: 4096, updates: 8}
 run: {name: stage1_distill_b, max_wall_s: 3600, save_every: 10, eval_every: 10, eval_clips: 16, eval_steps: 150,
       snapshot_every: 25, torch_threads: 2, init_from: runs/stage1_getup_sharpen/snapshots/policy_000750.pt}

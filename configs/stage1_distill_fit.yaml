@@ -6,6 +6,8 @@
 # 24 minibatch steps an iteration (8), and env.down as the routing rule: the get-up teacher labels
 # a humanoid on the ground now as well (before, one that got up and fell again got the walking
 # teacher's labels). Warm start from 20b at 2.05M samples.
+# runs/checkpoint_7528316.pt: the checkpoint shipped in sessions 8-10 (`git show
+# 7528316:checkpoints/mhc_policy.pt > runs/checkpoint_7528316.pt`).
 env:
   n_envs: 128
   nthread: 2
@@ -29,7 +31,7 @@ env:
     joystick: {prob: 0.55, direction_probs: [0.5, 0.3, 0.1, 0.1], crouch_prob: 0.25}
 network: {log_std: -2.9}
 ppo: {steps_per_env: 32}  # the rollout's length; no PPO update runs
-distill: {walk_teacher: checkpoints/mhc_policy.pt, getup_teacher: runs/stage1_getup_sharpen/snapshots/policy_000750.pt,
+distill: {walk_teacher: runs/checkpoint_7528316.pt, getup_teacher: runs/stage1_getup_sharpen/snapshots/policy_000750.pt,
           lr: 0.0003, buffer: 65536, minibatch: 4096, updates: 24}
 run: {name: stage1_distill_fit, max_wall_s: 2400, save_every: 10, eval_every: 10, eval_clips: 16, eval_steps: 150,
       snapshot_every: 25, torch_threads: 2, init_from: runs/stage1_distill_b/policy.pt}

@@ -4,6 +4,8 @@
 # head-over-pelvis rule (env.HEAD_OVER_PELVIS) such a pose is down and ends the episode after the
 # get-up grace. Warm start from the shipped checkpoint with step 11's episode mix, fallen starts
 # at 0.3 (step 11: 0.05; the paper: 0.1), and step 12b's whole-rollout minibatches with the KL target.
+# runs/checkpoint_7528316.pt: the checkpoint shipped in sessions 8-10 (`git show
+# 7528316:checkpoints/mhc_policy.pt > runs/checkpoint_7528316.pt`).
 env:
   n_envs: 128
   nthread: 2
@@ -25,4 +27,4 @@ env:
 network: {log_std: -2.9}
 ppo: {steps_per_env: 32, epochs: 5, minibatch: 4096, lr: 0.00002, desired_kl: 0.01, lr_min: 0.000001, lr_max: 0.0002}
 run: {name: stage1_getup, max_wall_s: 3900, save_every: 10, eval_every: 10, eval_clips: 16, eval_steps: 150,
-      snapshot_every: 50, torch_threads: 2, init_from: checkpoints/mhc_policy.pt}
+      snapshot_every: 50, torch_threads: 2, init_from: runs/checkpoint_7528316.pt}

@@ -6,6 +6,8 @@
 # With `track_when_down: false` a humanoid down while its directive stands scores upright() alone
 # (x 0.3 here): folded 0.07, kneeling 0.13-0.21, standing 0.3 + 0.5 x track. Fallen starts 0.4 (0.3),
 # half of them from rising frames, 5 s of grace.
+# runs/checkpoint_7528316.pt: the checkpoint shipped in sessions 8-10 (`git show
+# 7528316:checkpoints/mhc_policy.pt > runs/checkpoint_7528316.pt`).
 env:
   n_envs: 128
   nthread: 2
@@ -30,4 +32,4 @@ env:
 network: {log_std: -2.9}
 ppo: {steps_per_env: 32, epochs: 5, minibatch: 4096, lr: 0.00002, desired_kl: 0.01, lr_min: 0.000001, lr_max: 0.0002}
 run: {name: stage1_getup_down, max_wall_s: 5400, save_every: 10, eval_every: 10, eval_clips: 16, eval_steps: 150,
-      snapshot_every: 50, torch_threads: 2, init_from: checkpoints/mhc_policy.pt}
+      snapshot_every: 50, torch_threads: 2, init_from: runs/checkpoint_7528316.pt}

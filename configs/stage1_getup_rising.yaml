@@ -9,6 +9,8 @@
 # (`rising_start_prob`, a reverse curriculum; the other half are the dropped poses). Fallen starts
 # get 5 s before a fall ends them (the Stage-1 check's window; 3 s before). Otherwise step 13: warm
 # start from the shipped checkpoint, step 11's mix, whole-rollout minibatches with the KL target.
+# runs/checkpoint_7528316.pt: the checkpoint shipped in sessions 8-10 (`git show
+# 7528316:checkpoints/mhc_policy.pt > runs/checkpoint_7528316.pt`).
 env:
   n_envs: 128
   nthread: 2
@@ -33,4 +35,4 @@ env:
 network: {log_std: -2.9}
 ppo: {steps_per_env: 32, epochs: 5, minibatch: 4096, lr: 0.00002, desired_kl: 0.01, lr_min: 0.000001, lr_max: 0.0002}
 run: {name: stage1_getup_rising, max_wall_s: 5400, save_every: 10, eval_every: 10, eval_clips: 16, eval_steps: 150,
-      snapshot_every: 50, torch_threads: 2, init_from: checkpoints/mhc_policy.pt}
+      snapshot_every: 50, torch_threads: 2, init_from: runs/checkpoint_7528316.pt}

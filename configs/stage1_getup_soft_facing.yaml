@@ -3,6 +3,8 @@
 # fallen poses): folded over on all fours the pelvis is tilted ~1.7 rad, where exp(-2 x 1.7^2) =
 # 0.003 fails the facing gate and the reward is the height term's alone, flat in every direction
 # but down. At k = 0.5 the same pose scores 0.24 and 0.5 rad less tilt raises it to 0.49.
+# runs/checkpoint_7528316.pt: the checkpoint shipped in sessions 8-10 (`git show
+# 7528316:checkpoints/mhc_policy.pt > runs/checkpoint_7528316.pt`).
 env:
   n_envs: 128
   nthread: 2
@@ -25,4 +27,4 @@ env:
 network: {log_std: -2.9}
 ppo: {steps_per_env: 32, epochs: 5, minibatch: 4096, lr: 0.00002, desired_kl: 0.01, lr_min: 0.000001, lr_max: 0.0002}
 run: {name: stage1_getup_soft_facing, max_wall_s: 3000, save_every: 10, eval_every: 10, eval_clips: 16, eval_steps: 150,
-      snapshot_every: 50, torch_threads: 2, init_from: checkpoints/mhc_policy.pt}
+      snapshot_every: 50, torch_threads: 2, init_from: runs/checkpoint_7528316.pt}
