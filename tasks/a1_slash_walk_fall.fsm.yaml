@@ -15,6 +15,7 @@ parameters:
   arrive_radius: 0.5
   facing_tolerance: 0.3   # rad: facing the goal well enough to set off
   off_course: 1.0         # rad: between slashes, face the goal again beyond this
+  stand_pelvis: 0.7       # m: up again at the end means standing, the pelvis above this (env.GOT_UP_PELVIS)
 variables:
   slashes: 0
   falls: 0
@@ -74,8 +75,11 @@ states:
     on_timeout: failed
   get_up:
     directive: idle         # MHC recovers by itself once down
+    # Off the ground is not enough: the distilled checkpoint is off the ground within about a second,
+    # often kneeling or crouched (pelvis 0.46-0.66 m when this guard read "got_up or not fallen for
+    # 0.5 s": 19/20 seeded runs passed it, 7/20 with the pelvis up as well).
     transitions:
-      - {to: standing, guard: "got_up or (not fallen and time_in_state > 0.5)"}
+      - {to: standing, guard: "not fallen and pos[2] > stand_pelvis"}
     timeout: 10.0
     on_timeout: failed
   standing:

@@ -103,6 +103,7 @@ class PointMassExecutor:
         self.follow_clip(upper, events)
         if self.fallen and self.time - self.down_since >= self.recover_seconds - 1e-9:
             self.fallen = False
+            self.pos[2] = STANDING_HEIGHT  # it stands up
             events.add("got_up")
         self.vel = np.zeros(3)
         if lower is not None and lower.kind == "joystick" and not self.fallen:
