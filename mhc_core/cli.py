@@ -305,7 +305,8 @@ def bench_executor_cmd(seconds, checkpoint, as_json):
 @click.option("--resume", is_flag=True, help="continue from <out>/resume.pt where it stopped")
 @click.option("--smoke", is_flag=True, help="the tiny configuration (configs/smoke.yaml): under a minute")
 def train(config_path, out, resume, smoke):
-    """Train the MHC with PPO (or distil it from teachers, distill:); checkpoints, CSV learning curve and TensorBoard logs in the run directory."""
+    """Train the MHC with PPO, or by DAgger from teacher policies (distill: in the config);
+    checkpoints, CSV learning curve and TensorBoard logs in the run directory."""
     from mhc_core import config as config_io
     from mhc_core.training.checkpoint import CheckpointError
     from mhc_core.training.config import TrainConfig

@@ -27,8 +27,8 @@ from mhc_core.training.storage import RolloutStorage
 from mhc_core.training.style import StyleReward
 
 CSV_FIELDS = ("iteration", "samples", "wall_s", "samples_per_s", "reward", "track", "style", "episode_length",
-              "fall_rate", "getup_rate", "approx_kl", "clip_frac", "lr", "value_loss", "eval_success", "eval_mpjpe_mm", "blowups",
-              "distill_loss", "distill_loss_down", "down_frac")
+              "fall_rate", "getup_rate", "approx_kl", "clip_frac", "lr", "value_loss", "eval_success", "eval_mpjpe_mm",
+              "blowups", "distill_loss", "distill_loss_down", "down_frac")
 
 
 class EpisodeTally:
