@@ -26,12 +26,12 @@ def _teacher(path, seed, env_cfg=SMOKE.env, scale=0.3):
     return path
 
 
-def _distill_cfg(tmp_path, iterations, **distill):
+def _distill_cfg(tmp_path, iterations):
     teacher = _teacher(tmp_path / "teacher.pt", seed=1)
     run = dataclasses.replace(SMOKE.run, max_samples=iterations * 8 * 16, save_every=2, eval_every=100)
     env = dataclasses.replace(SMOKE.env, n_envs=8)
     ppo = dataclasses.replace(SMOKE.ppo, steps_per_env=16)
-    d = DistillConfig(walk_teacher=str(teacher), buffer=512, minibatch=128, updates=4, lr=1e-3, **distill)
+    d = DistillConfig(walk_teacher=str(teacher), buffer=512, minibatch=128, updates=4, lr=1e-3)
     return dataclasses.replace(SMOKE, run=run, env=env, ppo=ppo, distill=d)
 
 

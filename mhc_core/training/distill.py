@@ -3,9 +3,9 @@ action mean, and the student's actor regresses on the labels aggregated over rec
 
 Why: PPO fine-tunes that learnt to get up (curriculum steps 17-18) walked worse than the shipped
 checkpoint, and blending their weights with it lost the get-up (model card, session 10). Regression
-on the student's own states can hold both skills in one network: the walking teacher labels every
-state but those of a fallen start, which the get-up teacher labels until the humanoid is up again
-(env.up_again). MaskedMimic distils its masked controller from a teacher with DAgger in the same way.
+on the student's own states can hold both skills in one network: the get-up teacher labels the
+states where env.down (on the ground now, or a fallen start not up again yet), the walking teacher
+the rest. MaskedMimic distils its masked controller from a teacher with DAgger in the same way.
 """
 from __future__ import annotations
 
@@ -96,7 +96,7 @@ class Teachers:
     def label(self, obs: torch.Tensor, down: np.ndarray) -> torch.Tensor:
         """Each row's teacher action mean: the get-up teacher's where `down` (N,) is set."""
         if self.getup is None or not down.any():
-            return self.walk.act_mean(obs).clone()
+            return self.walk.act_mean(obs)
         rows = torch.from_numpy(down)
         out = torch.empty(len(obs), self.walk.n_actions)
         out[rows] = self.getup.act_mean(obs[rows])
