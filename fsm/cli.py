@@ -6,7 +6,7 @@ from typing import Any
 
 import click
 
-from .clips import clip_names, dataset_dir
+from .clips import clip_names, dataset_dir, mask_names
 from .compiler import Catalog
 from .diagnostics import FSMValidationError
 from .graph import FORMATS, to_dot, to_mermaid, write_png
@@ -51,7 +51,7 @@ def run(file: Path, assignments: tuple[str, ...], seed: int, episodes: int, out_
     overrides = dict(parse_assignment(a) for a in assignments)
     machine = _load(file, _catalog(verbose=True))
     executor, registry = _make_executor(seed, checkpoint)
-    catalog = Catalog(registry=registry, clips=_clips())
+    catalog = Catalog(registry=registry, clips=_clips(), masks=mask_names())
     config = RunConfig(seeds=range(seed, seed + episodes), overrides=overrides,
                        out_dir=out_dir, hooks=_render_hooks(executor if video else None),
                        per_seed=_random_goal(random_goal) if random_goal else None)
@@ -156,7 +156,7 @@ def _catalog(verbose: bool) -> Catalog:
     if clips is None and verbose:
         click.echo(f"note: no clips found in {dataset_dir()}; clip names are not checked",
                    err=True)
-    return Catalog(registry=registry, clips=clips)
+    return Catalog(registry=registry, clips=clips, masks=mask_names())
 
 
 def _clips() -> frozenset[str] | None:

@@ -1,4 +1,4 @@
-"""Motion clip names: the dataset's file stems, and their short aliases.
+"""Motion clip names: the dataset's file stems, and their short aliases; mask preset names.
 
 `RL_Avatar_Atk_SlashRight_Motion` may be written `Atk_SlashRight` in a machine.
 """
@@ -19,6 +19,15 @@ def clip_names(directory: Path | None = None) -> frozenset[str]:
     """Stems of the dataset's .npy clips; empty when the dataset is not there."""
     directory = dataset_dir() if directory is None else Path(directory)
     return frozenset(p.stem for p in directory.glob("*.npy"))
+
+
+def mask_names() -> frozenset[str] | None:
+    """The mask presets a clip's `mask` may name; None where mhc_core's directives are missing."""
+    try:
+        from mhc_core.directives.masks import PRESETS
+    except ImportError:
+        return None
+    return frozenset(PRESETS)
 
 
 def short_name(clip: str) -> str:

@@ -26,6 +26,7 @@ class Catalog:
 
     registry: Mapping[str, Any] | None = None  # directive builder name -> callable
     clips: frozenset[str] | None = None  # full clip names (file stems)
+    masks: frozenset[str] | None = None  # mask preset names (a clip's `mask`)
     functions: Mapping[str, FunctionSig] = field(default_factory=lambda: STANDARD_FUNCTIONS)
 
 
@@ -243,8 +244,14 @@ class _MachineCompiler:
         if not isinstance(value, str):
             self.report(path, f"expected a {kind} name, got {value!r}")
             return None
+        if kind == "mask":
+            masks = self.catalog.masks
+            if masks is not None and value not in masks:
+                self.report(path, f"unknown mask preset '{value}'" + suggestion(value, sorted(masks)))
+                return None
+            return value
         clips = self.catalog.clips
-        if kind != "clip" or clips is None:
+        if clips is None:
             return value
         resolved = resolve_clip(value, clips)
         if resolved is None:

@@ -16,7 +16,7 @@ DEFAULT_TICK = 0.1  # seconds between directive updates and guard checks
 DEFAULT_TIMEOUT = 60.0  # seconds of simulation before an episode counts as failed
 
 # Directive arguments that are names, not expressions; the value says what kind of name.
-NAME_ARGUMENTS = {("clip", "name"): "clip"}
+NAME_ARGUMENTS = {("clip", "name"): "clip", ("clip", "mask"): "mask"}
 
 # Names the runner provides in every state on top of the humanoid's.
 STATE_NAMES = {"time_in_state": Type.NUMBER}

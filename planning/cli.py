@@ -24,7 +24,7 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from fsm import io as fsm_io
-from fsm.clips import clip_names
+from fsm.clips import clip_names, mask_names
 from fsm.compiler import Catalog
 from fsm.diagnostics import FSMValidationError
 from fsm.plot import plot_paths, render_run
@@ -290,7 +290,7 @@ def plan(task_file: Path, out_dir: Path, data_path: Path | None, episodes: int |
     clips = clip_names() or None
     try:
         task = load_task_file(task_file, Catalog(registry=_registry_for_validation(),
-                                                 clips=clips))
+                                                 clips=clips, masks=mask_names()))
     except FSMValidationError as exc:
         click.echo(str(exc))
         click.echo(f"{len(exc.diagnostics)} problem(s)", err=True)

@@ -367,10 +367,8 @@ class _Builder:
         self.name = name
         holder = Machine(name=name, initial="", states={}, source=source)
         # One compiler for the state expressions (no seeded draws), one for start poses.
-        self.compiler = _MachineCompiler(holder, Catalog(catalog.registry, catalog.clips,
-                                                         PLANNER_FUNCTIONS))
-        self.start_compiler = _MachineCompiler(holder, Catalog(catalog.registry, catalog.clips,
-                                                               STANDARD_FUNCTIONS))
+        self.compiler = _MachineCompiler(holder, dataclasses.replace(catalog, functions=PLANNER_FUNCTIONS))
+        self.start_compiler = _MachineCompiler(holder, dataclasses.replace(catalog, functions=STANDARD_FUNCTIONS))
 
     def report(self, path: tuple, message: str, at_key: bool = False) -> None:
         self.diagnostics.append(diagnose(self.source, path, message, at_key=at_key))

@@ -1,7 +1,10 @@
 # Figure 8A(2): crouch-walk toward the goal facing away from it while swinging the sword.
 # Lower body: joystick with a low pelvis, moving toward the goal (direction) while facing
-# the opposite way (heading = goal direction + pi). Upper body: a sword swing clip, restarted
-# each time it finishes.
+# the opposite way (heading = goal direction + pi). Upper body: the sword arm of a swing clip
+# (mask sword_arm), restarted each time it finishes; the torso, head and shield arm are the
+# controller's to balance with. With the clip's whole upper body the step-20c checkpoint fell 7
+# times a 60-s episode and closed 2.4 m of 7.7 (0/20 arrived); with the sword arm alone it closes
+# 5.0 m, at 0.21 m/s while moving, but still falls 8 times (1/20).
 # As in A1, the controller turns far better standing than crouched and swinging, so it first
 # turns its back to the goal standing, and turns again between two swings when it has drifted
 # more than off_course off that heading. A fall is not the end: it gets up and carries on.
@@ -32,7 +35,7 @@ states:
   crouch_swing:
     directive:
       combine:
-        upper: {clip: {name: Standoff_Swing}}
+        upper: {clip: {name: Standoff_Swing, mask: sword_arm}}
         lower:
           joystick:
             velocity: walk_speed

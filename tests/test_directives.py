@@ -75,6 +75,22 @@ def test_joystick_upper_preset_is_what_combine_of_a_clip_and_a_joystick_gives():
     assert (d.mask == preset("joystick_upper")).all()
 
 
+def test_sword_arm_clip_gives_the_sword_arm_alone_and_combines_to_joystick_sword_arm():
+    from mhc_core.directives.builders import clip, combine, joystick
+    from mhc_core.directives.layout import LAYOUT
+    from mhc_core.directives.masks import preset
+    from mhc_core.skeleton import BODY_GROUPS, BODY_NAMES
+
+    arm = clip("Standoff_Swing", mask="sword_arm")
+    for body in BODY_NAMES:
+        given = (arm.mask & LAYOUT.body_mask((body,))).any()
+        assert given == (body in BODY_GROUPS["upper_right"]), body
+    assert not (arm.mask & LAYOUT.channel_mask("root")).any()
+    d = combine(arm, joystick(0.6, 3.0, height=0.55, direction=0.1))
+    assert (d.mask == preset("joystick_sword_arm")).all()
+    assert (d.mask & ~preset("joystick_upper")).sum() == 0  # a part of what the whole upper body gives
+
+
 def test_bank_draw_is_place_then_with_mask_without_the_directive_objects(lib):
     from mhc_core.directives.episodes import ClipDirectives, DirectiveBank, EpisodeConfig, place, sample_mask
     from mhc_core.directives.layout import LAYOUT

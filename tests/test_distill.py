@@ -75,6 +75,15 @@ def test_a_teacher_from_another_world_is_a_clear_error(tmp_path):
         DistillConfig(getup_teacher=str(path))
 
 
+def test_a_distilling_config_with_the_style_reward_is_refused_at_load(tmp_path):
+    path = tmp_path / "both.yaml"
+    path.write_text("style: {enabled: true}\ndistill: {walk_teacher: teacher.pt}\n")
+    with pytest.raises(config_io.ConfigError, match=r"both.yaml: .*style.enabled and distill.walk_teacher exclude"):
+        config_io.load(TrainConfig, path)
+    path.write_text("style: {enabled: true}\n")
+    assert config_io.load(TrainConfig, path).style.enabled
+
+
 def test_distilling_brings_the_student_to_its_teacher(tmp_path):
     cfg = _distill_cfg(tmp_path, 12)
     trainer = trainer_for(cfg, tmp_path / "run")

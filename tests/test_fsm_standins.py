@@ -27,8 +27,8 @@ class StubDirective:
     args: dict[str, Any] = field(default_factory=dict)
 
 
-def clip(name, start=0.0, speed=1.0, rotation=0.0):
-    return StubDirective("clip", dict(name=name, start=start, speed=speed, rotation=rotation))
+def clip(name, start=0.0, speed=1.0, rotation=0.0, mask="full"):
+    return StubDirective("clip", dict(name=name, start=start, speed=speed, rotation=rotation, mask=mask))
 
 
 def joystick(velocity=0.0, heading=0.0, height=None, direction=None):

@@ -9,6 +9,7 @@ import pytest
 from fsm.compiler import Catalog
 from fsm.io import load_file
 from fsm.runner import Runner
+from mhc_core.directives.masks import PRESETS
 from test_fsm_standins import REAL_CLIPS, REGISTRY, PointMassExecutor
 
 TASKS = Path(__file__).resolve().parent.parent / "tasks"
@@ -16,7 +17,7 @@ REQUIRED = ["go_to_location", "a1_slash_walk_fall", "a2_crouch_walk_backwards",
             "patrol_taunt", "run_stop_slash"]
 
 needs_dataset = pytest.mark.skipif(not REAL_CLIPS, reason="motion dataset not on this machine")
-REAL = Catalog(registry=REGISTRY, clips=REAL_CLIPS)
+REAL = Catalog(registry=REGISTRY, clips=REAL_CLIPS, masks=frozenset(PRESETS))
 
 
 def run(task, seed=0, executor=None, **overrides):

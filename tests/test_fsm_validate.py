@@ -1,4 +1,5 @@
 """Load-time validation: every kind of problem, placed at file:line:col, all reported at once."""
+import dataclasses
 import textwrap
 
 import pytest
@@ -127,6 +128,20 @@ def test_unknown_clip_full_and_short_names(tmp_path):
         path.write_text(with_lines(('joystick: {velocity: 1.0, heading: "heading_to(goal)"}',
                                     f"clip: {{name: {good}}}")))
         load_file(path, CATALOG)
+
+
+def test_a_clip_mask_is_a_preset_name(tmp_path):
+    catalog = dataclasses.replace(CATALOG, masks=frozenset({"full", "sword_arm"}))
+    text = with_lines(('joystick: {velocity: 1.0, heading: "heading_to(goal)"}', "clip: {name: Atk_SlashRight, mask: sword_arn}"))
+    assert problems(tmp_path, text, catalog) == [
+        "m.fsm.yaml:7:42: states.walk.directive.clip.mask: unknown mask preset 'sword_arn' "
+        "(did you mean 'sword_arm'?)"]
+    text = with_lines(('joystick: {velocity: 1.0, heading: "heading_to(goal)"}', "clip: {name: Atk_SlashRight, mask: 3}"))
+    assert problems(tmp_path, text, catalog) == [
+        "m.fsm.yaml:7:42: states.walk.directive.clip.mask: expected a mask name, got 3"]
+    path = tmp_path / "ok.fsm.yaml"
+    path.write_text(with_lines(('joystick: {velocity: 1.0, heading: "heading_to(goal)"}', "clip: {name: Atk_SlashRight, mask: sword_arm}")))
+    load_file(path, catalog)
 
 
 def test_unknown_names_and_functions_inside_expressions(tmp_path):

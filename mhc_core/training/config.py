@@ -40,3 +40,10 @@ class TrainConfig:
     run: RunConfig = RunConfig()
     style: StyleConfig = StyleConfig()  # off by default: r = w_track r_track - energy
     distill: DistillConfig = DistillConfig()  # off by default; with a teacher, DAgger replaces PPO
+
+    def __post_init__(self):
+        if self.distill.enabled and self.style.enabled:
+            # DAgger regresses on the teachers' actions: no reward is optimised, so a style
+            # discriminator would train for nothing
+            raise ValueError("style.enabled and distill.walk_teacher exclude each other: a distilling run "
+                             "optimises no reward (give the teachers the style instead)")
