@@ -56,13 +56,32 @@ def test_down_states_get_the_getup_teachers_label(tmp_path):
     teachers = Teachers(DistillConfig(walk_teacher=str(walk), getup_teacher=str(getup)), SMOKE.env)
     obs = torch.randn(6, SMOKE.env.obs_size)
     down = np.array([True, False, False, True, False, False])
-    labels = teachers.label(obs, down)
+    labels = teachers.label(obs, teachers.route(down, [""] * 6))
     with torch.no_grad():
         w, g = load_policy(walk)[0].act_mean(obs), load_policy(getup)[0].act_mean(obs)
     close = dict(atol=1e-6)  # a matmul's rounding moves with the batch it is in
     assert torch.allclose(labels[down], g[down], **close) and torch.allclose(labels[~down], w[~down], **close)
     assert not torch.allclose(w, g, atol=1e-2)
-    assert torch.allclose(teachers.label(obs, np.zeros(6, bool)), w, **close)
+    assert torch.allclose(teachers.label(obs, teachers.route(np.zeros(6, bool), [""] * 6)), w, **close)
+
+
+def test_a_label_teacher_labels_its_episodes_states_that_are_not_down(tmp_path):
+    walk, getup, arm = (str(_teacher(tmp_path / f"{n}.pt", seed)) for n, seed in (("w", 1), ("g", 2), ("a", 3)))
+    cfg = DistillConfig(walk_teacher=walk, getup_teacher=getup, label_teachers={"joystick:joystick_sword_arm": arm})
+    teachers = Teachers(cfg, SMOKE.env)
+    down = np.array([False, False, True, False, True])
+    episodes = ["joystick:joystick_sword_arm+joints", "joystick:joystick_upper", "joystick:joystick_sword_arm",
+                "full", "full"]
+    route = teachers.route(down, episodes)
+    assert route.tolist() == [2, 0, 1, 0, 1]  # down before the episode's own teacher
+    obs = torch.randn(5, SMOKE.env.obs_size)
+    labels = teachers.label(obs, route)
+    with torch.no_grad():
+        expect = [load_policy(p)[0].act_mean(obs) for p in (walk, getup, arm)]
+    for row, k in enumerate(route):
+        assert torch.allclose(labels[row], expect[k][row], atol=1e-6), row
+    with pytest.raises(ValueError, match="label_teachers needs distill.walk_teacher"):
+        DistillConfig(label_teachers={"full": arm})
 
 
 def test_a_teacher_from_another_world_is_a_clear_error(tmp_path):

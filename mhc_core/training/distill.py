@@ -6,6 +6,9 @@ checkpoint, and blending their weights with it lost the get-up (model card, sess
 on the student's own states can hold both skills in one network: the get-up teacher labels the
 states where env.down (on the ground now, or a fallen start not up again yet), the walking teacher
 the rest. MaskedMimic distils its masked controller from a teacher with DAgger in the same way.
+A teacher for one kind of episode (`label_teachers`: an episode label's prefix -> checkpoint, such as
+"joystick:joystick_sword_arm" for FSM A2's crouch-walk under the sword arm) labels the states of those
+episodes while they are not down.
 """
 from __future__ import annotations
 
@@ -24,6 +27,9 @@ from mhc_core.training.networks import ActorCritic
 class DistillConfig:
     walk_teacher: str | None = None  # a policy checkpoint; set, the run distils instead of running PPO
     getup_teacher: str | None = None  # labels the states where env.down (None: walk_teacher does)
+    # episode label prefix -> a teacher for those episodes' states that are not down (the first
+    # prefix that matches); labels as MHCEnv.labels gives them, e.g. "joystick:joystick_sword_arm"
+    label_teachers: dict[str, str] | None = None
     lr: float = 5e-5
     buffer: int = 32768  # samples kept (DAgger's aggregate, a ring: the oldest go first)
     minibatch: int = 4096
@@ -35,8 +41,9 @@ class DistillConfig:
         return self.walk_teacher is not None
 
     def __post_init__(self):
-        if self.getup_teacher is not None and self.walk_teacher is None:
-            raise ValueError("distill.getup_teacher needs distill.walk_teacher (which labels the other states)")
+        for field in ("getup_teacher", "label_teachers"):
+            if getattr(self, field) and self.walk_teacher is None:
+                raise ValueError(f"distill.{field} needs distill.walk_teacher (which labels the other states)")
         if not 0 < self.minibatch <= self.buffer:
             raise ValueError(f"distill.minibatch must be in (0, buffer={self.buffer}], got {self.minibatch}")
 
@@ -91,17 +98,31 @@ class Teachers:
     def __init__(self, cfg: DistillConfig, env_cfg: EnvConfig):
         self.walk = load_teacher(cfg.walk_teacher, env_cfg, "walk_teacher")
         self.getup = load_teacher(cfg.getup_teacher, env_cfg, "getup_teacher") if cfg.getup_teacher else None
+        self.by_label = [(prefix, load_teacher(path, env_cfg, f"label_teachers[{prefix!r}]"))
+                         for prefix, path in (cfg.label_teachers or {}).items()]
+
+    def route(self, down: np.ndarray, labels: list[str]) -> np.ndarray:
+        """(N,) int: which teacher labels each row. 0 the walking teacher, 1 the get-up teacher
+        (where `down`, when there is one), 2 + k the k-th label teacher (its episodes, not down)."""
+        out = np.zeros(len(down), np.int64)
+        for k, (prefix, _) in enumerate(self.by_label):
+            hit = np.fromiter((lab.startswith(prefix) for lab in labels), bool, len(labels))
+            out[hit & (out == 0)] = 2 + k
+        if self.getup is not None:
+            out[down] = 1
+        return out
 
     @torch.inference_mode()
-    def label(self, obs: torch.Tensor, down: np.ndarray) -> torch.Tensor:
-        """Each row's teacher action mean: the get-up teacher's where `down` (N,) is set."""
-        if self.getup is None or not down.any():
-            return self.walk.act_mean(obs)
-        rows = torch.from_numpy(down)
+    def label(self, obs: torch.Tensor, route: np.ndarray) -> torch.Tensor:
+        """Each row's teacher action mean, the teacher `route` (from route()) names."""
+        teachers = [self.walk, self.getup, *(t for _, t in self.by_label)]
+        used = np.unique(route)
+        if len(used) == 1:
+            return teachers[int(used[0])].act_mean(obs)
         out = torch.empty(len(obs), self.walk.n_actions)
-        out[rows] = self.getup.act_mean(obs[rows])
-        if not rows.all():
-            out[~rows] = self.walk.act_mean(obs[~rows])
+        for k in used:
+            rows = torch.from_numpy(route == k)
+            out[rows] = teachers[int(k)].act_mean(obs[rows])
         return out
 
 

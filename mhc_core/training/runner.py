@@ -262,8 +262,9 @@ class DistillTrainer(Trainer):
         obs = torch.from_numpy(self.obs)
         for _ in range(self.cfg.ppo.steps_per_env):
             down = env.down  # on the ground, or a fallen start not up yet: the get-up teacher's
+            route = self.teachers.route(down, env.labels)
             down_steps += int(down.sum())
-            self.buffer.add(obs, self.teachers.label(obs, down), torch.from_numpy(down))
+            self.buffer.add(obs, self.teachers.label(obs, route), torch.from_numpy(down))
             action, _ = self.model.act(obs)
             out = env.step(action.numpy())
             obs = torch.from_numpy(out.obs)
