@@ -1,12 +1,13 @@
 """Backing up under each clip's upper body, as training builds such episodes. Prints one JSON line
 per clip, then a summary line. Not a test.
 
-    python bench/backward_per_clip.py --checkpoint checkpoints/mhc_policy.pt [--height 0.55]
+    python bench/backward_per_clip.py --checkpoint checkpoints/mhc_policy.pt [--height 0.55] [--mask joystick_sword_arm]
 
 Each humanoid starts in one clip's first pose; its directive is that clip with the root channels
 replaced by a constant joystick command (0.6 m/s backward, facing the clip's start heading, the
-pelvis at --height) and masked to `joystick_upper`, which is how a joystick episode with an upper
-body is made in training (mhc_core/directives/joystick_episodes.py). `ratio`: mean velocity along
+pelvis at --height) and masked to --mask (`joystick_upper`; `joystick_sword_arm`: the sword arm
+alone, as FSM A2 gives it), which is how a joystick episode with an upper body is made in training
+(mhc_core/directives/joystick_episodes.py). `ratio`: mean velocity along
 the command over steps 30-120, over the commanded speed. `mhc eval stage1`'s backward_upper asks
 the same through the executor for three sword clips.
 """
@@ -37,10 +38,11 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--checkpoint", default="checkpoints/mhc_policy.pt")
     ap.add_argument("--height", type=float, default=0.73)
+    ap.add_argument("--mask", default="joystick_upper", help="the mask preset (a joystick_* one)")
     args = ap.parse_args()
     model, cfg, _ = load_policy(args.checkpoint)
     env = MHCEnv(dataclasses.replace(cfg, n_envs=len(cfg.clips), seed=0, auto_reset=False, fallen_init_prob=0.0))
-    upper = preset("joystick_upper")
+    upper = preset(args.mask)
     for i, d in enumerate(env.clip_directives.full):
         values = d.values.copy()  # the env holds its last step past the end, as for any directive
         heading = float(R.heading(R.from_wxyz(d.qpos[0, 3:7])))
@@ -60,7 +62,7 @@ def main() -> None:
     ratio = np.mean(along, 0)
     for i in np.argsort(ratio):
         print(json.dumps({"clip": cfg.clips[i], "ratio": round(float(ratio[i]), 3), "fell": bool(fell[i])}))
-    print(json.dumps({"checkpoint": args.checkpoint, "height_m": args.height, "mean_ratio": round(float(ratio.mean()), 3),
+    print(json.dumps({"checkpoint": args.checkpoint, "height_m": args.height, "mask": args.mask, "mean_ratio": round(float(ratio.mean()), 3),
                       "fall_rate": round(float(fell.mean()), 3)}))
 
 

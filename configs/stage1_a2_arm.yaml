@@ -4,7 +4,8 @@
 # body from the clip it covers 0.14 of the commanded distance (0/20). In its training mix a crouched
 # backward command under an upper body was ~2% of the commands. Here: joystick episodes 0.6, half of
 # them under the sword arm alone (joystick_sword_arm), backward 0.45 of the commands, crouched 0.4,
-# Standoff_Swing drawn 4x; fallen starts as in step 19 (0.15). PPO from the shipped checkpoint.
+# Standoff_Swing drawn 4x; fallen starts as in step 19 (0.15). PPO from the checkpoint shipped in
+# session 11 (`git show 17d7ebf:checkpoints/mhc_policy.pt > runs/checkpoint_17d7ebf.pt`).
 env:
   n_envs: 128
   nthread: 2
@@ -30,4 +31,4 @@ env:
 network: {log_std: -2.9}
 ppo: {steps_per_env: 32, epochs: 5, minibatch: 4096, lr: 0.00002, desired_kl: 0.01, lr_min: 0.000001, lr_max: 0.0002}
 run: {name: stage1_a2_arm, max_wall_s: 5400, save_every: 10, eval_every: 10, eval_clips: 16, eval_steps: 150,
-      snapshot_every: 50, torch_threads: 2, init_from: checkpoints/mhc_policy.pt}
+      snapshot_every: 50, torch_threads: 2, init_from: runs/checkpoint_17d7ebf.pt}
