@@ -62,8 +62,8 @@ def main() -> None:
     ratio = np.mean(along, 0)
     for i in np.argsort(ratio):
         print(json.dumps({"clip": cfg.clips[i], "ratio": round(float(ratio[i]), 3), "fell": bool(fell[i])}))
-    print(json.dumps({"checkpoint": args.checkpoint, "height_m": args.height, "mask": args.mask, "mean_ratio": round(float(ratio.mean()), 3),
-                      "fall_rate": round(float(fell.mean()), 3)}))
+    print(json.dumps({"checkpoint": args.checkpoint, "height_m": args.height, "mask": args.mask,
+                      "mean_ratio": round(float(ratio.mean()), 3), "fall_rate": round(float(fell.mean()), 3)}))
 
 
 if __name__ == "__main__":

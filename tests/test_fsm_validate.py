@@ -130,17 +130,20 @@ def test_unknown_clip_full_and_short_names(tmp_path):
         load_file(path, CATALOG)
 
 
+JOYSTICK = 'joystick: {velocity: 1.0, heading: "heading_to(goal)"}'
+
+
 def test_a_clip_mask_is_a_preset_name(tmp_path):
     catalog = dataclasses.replace(CATALOG, masks=frozenset({"full", "sword_arm"}))
-    text = with_lines(('joystick: {velocity: 1.0, heading: "heading_to(goal)"}', "clip: {name: Atk_SlashRight, mask: sword_arn}"))
+    text = with_lines((JOYSTICK, "clip: {name: Atk_SlashRight, mask: sword_arn}"))
     assert problems(tmp_path, text, catalog) == [
         "m.fsm.yaml:7:42: states.walk.directive.clip.mask: unknown mask preset 'sword_arn' "
         "(did you mean 'sword_arm'?)"]
-    text = with_lines(('joystick: {velocity: 1.0, heading: "heading_to(goal)"}', "clip: {name: Atk_SlashRight, mask: 3}"))
+    text = with_lines((JOYSTICK, "clip: {name: Atk_SlashRight, mask: 3}"))
     assert problems(tmp_path, text, catalog) == [
         "m.fsm.yaml:7:42: states.walk.directive.clip.mask: expected a mask name, got 3"]
     path = tmp_path / "ok.fsm.yaml"
-    path.write_text(with_lines(('joystick: {velocity: 1.0, heading: "heading_to(goal)"}', "clip: {name: Atk_SlashRight, mask: sword_arm}")))
+    path.write_text(with_lines((JOYSTICK, "clip: {name: Atk_SlashRight, mask: sword_arm}")))
     load_file(path, catalog)
 
 

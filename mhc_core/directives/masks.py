@@ -13,6 +13,9 @@ _ROOT_NO_XY = ("root_z", "root_rot", "root_linvel", "root_angvel")
 
 def _preset_masks() -> dict[str, np.ndarray]:
     L = LAYOUT
+    # The sword arm's frame-free channels alone: combine(clip(mask=sword_arm), joystick) swings the
+    # sword and leaves the torso, head and shield arm to the controller's balance (FSM A2).
+    sword_arm = L.body_mask(BODY_GROUPS["upper_right"], ("local_pos", "joint_rot", "dof", "dof_vel"))
     return {
         "full": L.channel_mask("root", "theta", "local", "global"),
         "proprio": L.channel_mask("root", "theta"),
@@ -27,12 +30,9 @@ def _preset_masks() -> dict[str, np.ndarray]:
         # frame-free upper-body channels (an FSM's walk-while-slashing).
         "joystick_upper": L.field_mask(*_ROOT_NO_XY) | L.body_mask(
             tuple(b for b in UPPER_BODY if b != "pelvis"), ("local_pos", "joint_rot", "dof", "dof_vel")),
-        # The sword arm's frame-free channels alone: combine(clip(mask=sword_arm), joystick) swings
-        # the sword and leaves the torso, head and shield arm to the controller's balance.
-        "sword_arm": L.body_mask(BODY_GROUPS["upper_right"], ("local_pos", "joint_rot", "dof", "dof_vel")),
-        # What combine(clip(mask=sword_arm), joystick) gives (FSM A2's crouch-walk while swinging).
-        "joystick_sword_arm": L.field_mask(*_ROOT_NO_XY) | L.body_mask(
-            BODY_GROUPS["upper_right"], ("local_pos", "joint_rot", "dof", "dof_vel")),
+        "sword_arm": sword_arm,
+        # What combine(clip(mask=sword_arm), joystick) gives.
+        "joystick_sword_arm": L.field_mask(*_ROOT_NO_XY) | sword_arm,
     }
 
 

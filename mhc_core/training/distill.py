@@ -107,7 +107,7 @@ class Teachers:
         out = np.zeros(len(down), np.int64)
         for k, (prefix, _) in enumerate(self.by_label):
             hit = np.fromiter((lab.startswith(prefix) for lab in labels), bool, len(labels))
-            out[hit & (out == 0)] = 2 + k
+            out[hit & ~down & (out == 0)] = 2 + k
         if self.getup is not None:
             out[down] = 1
         return out
