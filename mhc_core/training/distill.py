@@ -100,6 +100,7 @@ class Teachers:
         self.getup = load_teacher(cfg.getup_teacher, env_cfg, "getup_teacher") if cfg.getup_teacher else None
         self.by_label = [(prefix, load_teacher(path, env_cfg, f"label_teachers[{prefix!r}]"))
                          for prefix, path in (cfg.label_teachers or {}).items()]
+        self.by_route = [self.walk, self.getup, *(t for _, t in self.by_label)]  # indexed as route() numbers them
 
     def route(self, down: np.ndarray, labels: list[str]) -> np.ndarray:
         """(N,) int: which teacher labels each row. 0 the walking teacher, 1 the get-up teacher
@@ -115,14 +116,13 @@ class Teachers:
     @torch.inference_mode()
     def label(self, obs: torch.Tensor, route: np.ndarray) -> torch.Tensor:
         """Each row's teacher action mean, the teacher `route` (from route()) names."""
-        teachers = [self.walk, self.getup, *(t for _, t in self.by_label)]
         used = np.unique(route)
         if len(used) == 1:
-            return teachers[int(used[0])].act_mean(obs)
+            return self.by_route[int(used[0])].act_mean(obs)
         out = torch.empty(len(obs), self.walk.n_actions)
         for k in used:
             rows = torch.from_numpy(route == k)
-            out[rows] = teachers[int(k)].act_mean(obs[rows])
+            out[rows] = self.by_route[int(k)].act_mean(obs[rows])
         return out
 
 
