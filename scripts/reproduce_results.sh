@@ -17,6 +17,8 @@ for task in a1_slash_walk_fall a2_crouch_walk_backwards; do            # README:
   $mhc fsm run tasks/$task.fsm.yaml --random-goal 5,10 --episodes 20 --seed 0 --no-video \
     --checkpoint "$CK" --out results/fsm/$task
 done
+$mhc fsm run tasks/get_up_and_stand.fsm.yaml --episodes 20 --seed 0 --no-video \
+  --checkpoint "$CK" --out results/fsm/get_up_and_stand                # README: the sub-machine on its own
 rm -f results/plan/data.npz  # collected with the checkpoint: a new one needs new data (plan refuses a mismatch)
 for task in b1_reach_goal b2_avoid_goal b3_discount_low b3_discount_high c1_swing_now c2_goal_first; do   # README: planning
   # one collected data set for all six (created by the first, reused zero-shot by the others)

@@ -15,7 +15,6 @@ parameters:
   arrive_radius: 0.5
   facing_tolerance: 0.3   # rad: facing the goal well enough to set off
   off_course: 1.0         # rad: between slashes, face the goal again beyond this
-  stand_pelvis: 0.7       # m: up again at the end means standing, the pelvis above this (env.GOT_UP_PELVIS)
 variables:
   slashes: 0
   falls: 0
@@ -60,11 +59,10 @@ states:
     on_entry:
       - set: {falls: "falls + 1"}
       - log: "fell on the way at t={time} (fall {falls}); getting up"
-    directive: idle         # MHC recovers by itself once down
+    machine: get_up_and_stand.fsm.yaml
     transitions:
-      - {to: face_goal, guard: "got_up or (not fallen and time_in_state > 0.5)"}
-    timeout: 10.0
-    on_timeout: failed
+      - {to: face_goal, guard: "sub_done and sub_success"}
+      - {to: failed, guard: sub_done}
   fall:
     on_entry:
       - log: "reached the goal after {slashes} slashes at t={time}; falling"
@@ -74,14 +72,10 @@ states:
     timeout: 5.0            # the fall clip should have put it down by then
     on_timeout: failed
   get_up:
-    directive: idle         # MHC recovers by itself once down
-    # Off the ground is not enough: the distilled checkpoint is off the ground within about a second,
-    # often kneeling or crouched (pelvis 0.46-0.66 m when this guard read "got_up or not fallen for
-    # 0.5 s": 19/20 seeded runs passed it, 7/20 with the pelvis up as well).
+    machine: get_up_and_stand.fsm.yaml   # up again at the end means standing, not kneeling
     transitions:
-      - {to: standing, guard: "not fallen and pos[2] > stand_pelvis"}
-    timeout: 10.0
-    on_timeout: failed
+      - {to: standing, guard: "sub_done and sub_success"}
+      - {to: failed, guard: sub_done}
   standing:
     on_entry:
       - log: "back on its feet at t={time}"

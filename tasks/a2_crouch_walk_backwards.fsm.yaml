@@ -7,12 +7,17 @@
 # 5.0 m, at 0.21 m/s while moving, but still falls 8 times (1/20).
 # As in A1, the controller turns far better standing than crouched and swinging, so it first
 # turns its back to the goal standing, and turns again between two swings when it has drifted
-# more than off_course off that heading. A fall is not the end: it gets up and carries on.
+# more than off_course off that heading. A fall is not the end: it gets up, stands
+# (get_up_and_stand.fsm.yaml) and carries on. Of 230 falls in 120 runs (seeds 0-19, 100-119, ...,
+# 500-519), 189 were stoops (the head sunk to the pelvis, the pelvis above 0.45 m throughout) and
+# 135 came within 2 s of setting off. Ignoring stoops (29/40 runs against 33/40), crouching on the
+# spot before setting off (25/40) or easing into the crouch and the speed over 1.2 s (89/120
+# against 95/120) did no better than getting up from them.
 name: a2_crouch_walk_backwards
 description: Crouch-walk toward the goal facing away from it while swinging the sword.
 parameters:
   goal: [4.0, 2.0]
-  walk_speed: 0.6
+  walk_speed: 0.7         # m/s asked; it backs up at about 0.2 (0.6: 59/80 runs, 0.7: 63/80, 0.8: 30/40)
   crouch_height: 0.55
   arrive_radius: 0.5
   facing_tolerance: 0.3   # rad: back to the goal well enough to set off
@@ -51,11 +56,10 @@ states:
     on_entry:
       - set: {falls: "falls + 1"}
       - log: "fell at t={time} (fall {falls}); getting up"
-    directive: idle         # MHC recovers by itself once down
+    machine: get_up_and_stand.fsm.yaml
     transitions:
-      - {to: turn_away, guard: "got_up or (not fallen and time_in_state > 0.5)"}
-    timeout: 10.0
-    on_timeout: fell
+      - {to: turn_away, guard: "sub_done and sub_success"}
+      - {to: fell, guard: sub_done}
   arrived:
     final: true
     success: true

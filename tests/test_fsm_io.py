@@ -110,8 +110,9 @@ def test_task_files_round_trip(task, tmp_path):
     # file references stay references, resolved against the directory given
     assert load(dump(machine), base_dir=TASKS, catalog=CATALOG) == machine
     save(machine, tmp_path / task)  # save and load_file agree too (references resolve
-    (tmp_path / "go_to_location.fsm.yaml").write_text((TASKS / "go_to_location.fsm.yaml")
-                                                      .read_text())  # next to the copy)
+    for other in TASKS.glob("*.fsm.yaml"):  # next to the copy)
+        if other.name != task:
+            (tmp_path / other.name).write_text(other.read_text())
     assert load_file(tmp_path / task, CATALOG) == machine
 
 

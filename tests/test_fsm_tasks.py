@@ -14,7 +14,7 @@ from test_fsm_standins import REAL_CLIPS, REGISTRY, PointMassExecutor
 
 TASKS = Path(__file__).resolve().parent.parent / "tasks"
 REQUIRED = ["go_to_location", "a1_slash_walk_fall", "a2_crouch_walk_backwards",
-            "patrol_taunt", "run_stop_slash"]
+            "patrol_taunt", "run_stop_slash", "get_up_and_stand"]
 
 needs_dataset = pytest.mark.skipif(not REAL_CLIPS, reason="motion dataset not on this machine")
 REAL = Catalog(registry=REGISTRY, clips=REAL_CLIPS, masks=frozenset(PRESETS))
@@ -26,8 +26,34 @@ def run(task, seed=0, executor=None, **overrides):
     return Runner(machine, executor, REAL).run_episode(seed, overrides), executor
 
 
-def states_visited(record):
-    return [t.target for t in record.transitions if t.machine == record.machine]
+def states_visited(record, machine=None):
+    return [t.target for t in record.transitions if t.machine == (machine or record.machine)]
+
+
+class StaysCrouched(PointMassExecutor):
+    """A point mass that gets up only to a crouch (pelvis 0.56 m, as the shipped checkpoint often
+    does under idle) and stands only when a joystick asks for the pelvis at 0.85 m or higher.
+    reset(pose="fallen") starts it on the ground."""
+
+    CROUCH = 0.56
+
+    def reset(self, seed=None, position=(0.0, 0.0), heading=0.0, pose=None):
+        super().reset(seed, position, heading, pose)
+        self.crouched = False
+        if pose == "fallen":
+            self.fallen, self.down_since, self.pos[2] = True, 0.0, 0.2
+        return self.state()
+
+    def step(self, directive, events):
+        was_down = self.fallen
+        super().step(directive, events)
+        lower = directive.args["lower"] if directive.kind == "combine" else directive
+        if was_down and not self.fallen:
+            self.crouched = True
+        if lower.kind == "joystick" and (lower.args["height"] or 0.0) >= 0.85:
+            self.crouched = False
+        if self.crouched:
+            self.pos[2] = self.CROUCH
 
 
 def test_the_required_tasks_exist():
@@ -62,6 +88,24 @@ def test_a1_slashes_while_walking_then_falls_and_gets_up():
     assert all(d.args["lower"].args["velocity"] == 1.0 for d in walking)
     assert "slashes" in record.messages[0]["message"]
     assert visited[0] == "face_goal"  # it faces the goal before it sets off
+
+
+@needs_dataset
+def test_get_up_and_stand_asks_for_a_taller_pelvis_once_off_the_ground():
+    record, executor = run("get_up_and_stand", executor=StaysCrouched())
+    assert executor.resets[0]["pose"] == "fallen"
+    assert record.success and states_visited(record) == ["get_off_the_ground", "stand_up", "standing"]
+    assert executor.pos[2] > 0.7
+    # asked only for the standing height, it stays crouched until the machine's timeout
+    record, _ = run("get_up_and_stand", executor=StaysCrouched(), rise_height=0.726)
+    assert not record.success and record.trajectory.time[-1] == pytest.approx(10.0)
+
+
+@needs_dataset
+def test_a1_stands_up_from_a_crouch_after_the_fall():
+    record, _ = run("a1_slash_walk_fall", executor=StaysCrouched())
+    assert record.success and states_visited(record)[-3:] == ["fall", "get_up", "standing"]
+    assert "stand_up" in states_visited(record, "a1_slash_walk_fall/get_up")
 
 
 class SlashDrift(PointMassExecutor):
@@ -125,6 +169,7 @@ def test_a2_gets_up_after_a_fall_and_carries_on():
     assert record.success
     i = visited.index("get_up")
     assert visited[i - 1] == "crouch_swing" and visited[i + 1] == "turn_away" and "crouch_swing" in visited[i + 1:]
+    assert states_visited(record, "a2_crouch_walk_backwards/get_up")[-1] == "standing"
     assert any("fall 1" in m["message"] for m in record.messages)
 
 
