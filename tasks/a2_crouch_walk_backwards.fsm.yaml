@@ -13,10 +13,11 @@
 # 135 came within 2 s of setting off. Ignoring stoops (29/40 runs against 33/40), crouching on the
 # spot before setting off (25/40) or easing into the crouch and the speed over 1.2 s (89/120
 # against 95/120) did no better than getting up from them. After a get-up, most set-offs fall
-# again within 2 s (114 of 177 in 80 runs; from the start pose, 0 of 80): the stand it rises to
-# is not steady. Holding it 0.5-1 s first (under idle, the rise joystick or an Idle_Battle
-# catch-up), turning at the standing height, a 0.6 m crouch, or retrying a get-up that fails
-# instead of ending, did no better either (docs/model_card.md, 'Session 14').
+# again within 2 s (169 of 260 in 120 runs; from the start pose, 0 of 120; bench/fsm_setoffs.py):
+# the stand it rises to is not steady. Holding it 0.5-1 s first (under idle, the rise joystick
+# or an Idle_Battle catch-up), turning at the standing height, a 0.6 m crouch, backing off without
+# the swing first, or retrying a get-up that fails instead of ending, did no better either
+# (docs/model_card.md, 'Session 14').
 name: a2_crouch_walk_backwards
 description: Crouch-walk toward the goal facing away from it while swinging the sword.
 parameters:
