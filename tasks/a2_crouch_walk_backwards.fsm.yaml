@@ -18,6 +18,10 @@
 # or an Idle_Battle catch-up), turning at the standing height, a 0.6 m crouch, backing off without
 # the swing first, or retrying a get-up that fails instead of ending, did no better either
 # (docs/model_card.md, 'Session 14').
+# Backing up crouched at ~0.2 m/s, a 10 m goal takes 50 s of walking alone, and each fall costs
+# a get-up: with 120 s instead of 60, and the get-up tried again when it has not stood within
+# its 10 s instead of giving up, 116 of 120 runs arrive (seeds 0-19 ... 500-519), 96 of them
+# within 60 s (94/120 with the 60-s budget; docs/model_card.md, 'Session 15').
 name: a2_crouch_walk_backwards
 description: Crouch-walk toward the goal facing away from it while swinging the sword.
 parameters:
@@ -30,7 +34,7 @@ parameters:
 variables:
   falls: 0
 tick: 0.1
-timeout: 60.0
+timeout: 120.0
 initial: turn_away
 states:
   turn_away:
@@ -64,9 +68,7 @@ states:
     machine: get_up_and_stand.fsm.yaml
     transitions:
       - {to: turn_away, guard: "sub_done and sub_success"}
-      - {to: fell, guard: sub_done}
+      - {to: get_up, guard: sub_done}   # not up within the sub-machine's 10 s: again
   arrived:
     final: true
     success: true
-  fell:
-    final: true

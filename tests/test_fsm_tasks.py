@@ -174,6 +174,17 @@ def test_a2_gets_up_after_a_fall_and_carries_on():
 
 
 @needs_dataset
+def test_a2_tries_the_get_up_again_when_it_does_not_stand_in_time():
+    # down 12 s after its fall: the get-up sub-machine's 10 s run out once, not the episode
+    record, _ = run("a2_crouch_walk_backwards", executor=FallsOnceSwinging(recover_seconds=12.0), goal=[6.0, 0.0])
+    visited = states_visited(record)
+    assert record.success
+    i = visited.index("get_up")
+    assert visited[i + 1] == "get_up" and visited[i + 2] == "turn_away"
+    assert states_visited(record, "a2_crouch_walk_backwards/get_up")[-1] == "standing"
+
+
+@needs_dataset
 def test_run_stop_slash_stops_short_then_slashes():
     record, executor = run("run_stop_slash")
     assert record.success and states_visited(record) == ["run", "stop", "slash", "done"]
