@@ -60,14 +60,12 @@ class Trainer:
         self.model = ActorCritic(cfg.env.obs_size, self.env.model.nu, cfg.network)
         self.opt = self._optimizer()
         self.generator = torch.Generator().manual_seed(cfg.run.seed)
-        self.style = StyleReward(cfg.style, self.env.lib, self.env.n, seed=cfg.run.seed)
-        self.storage = RolloutStorage(cfg.ppo.steps_per_env, self.env.n, cfg.env.obs_size, self.env.model.nu)
+        self.obs = self.env.reset()
+        self._setup_learning()
         self.quick_eval = QuickEval(cfg.env, cfg.run.eval_clips, cfg.run.eval_steps)
         self.iteration, self.samples, self.wall = 0, 0, 0.0
         self.best_success = -1.0
         self._tb = None
-        self.obs = self.env.reset()
-        self.style.reset(self.env.state)
         if resume and (self.run_dir / "resume.pt").is_file():
             self._load_resume()
         elif cfg.run.init_from:
@@ -80,19 +78,28 @@ class Trainer:
     def _optimizer(self) -> torch.optim.Optimizer:
         return torch.optim.Adam(self.model.parameters(), lr=self.cfg.ppo.lr)
 
+    def _setup_learning(self) -> None:
+        """What the algorithm keeps besides the model (PPO: the rollout storage and the style
+        reward's discriminators), after the env's first reset."""
+        cfg = self.cfg
+        self.style = StyleReward(cfg.style, self.env.lib, self.env.n, seed=cfg.run.seed)
+        self.storage = RolloutStorage(cfg.ppo.steps_per_env, self.env.n, cfg.env.obs_size, self.env.model.nu)
+        self.style.reset(self.env.state)
+
     # -- persistence -----------------------------------------------------------------------
     def _save_resume(self) -> None:
         atomic_save({"model": self.model.state_dict(), "opt": self.opt.state_dict(), "env": self.env.get_state(),
                      "torch_rng": torch.get_rng_state(), "generator": self.generator.get_state(),
                      "iteration": self.iteration, "samples": self.samples, "wall": self.wall,
-                     "best_success": self.best_success, "style": self.style.state_dict(), **self._extra_state()},
+                     "best_success": self.best_success, **self._extra_state()},
                     self.run_dir / "resume.pt")
 
     def _extra_state(self) -> dict:
-        return {}
+        return {"style": self.style.state_dict()}
 
     def _load_extra_state(self, ck: dict) -> None:
-        pass
+        if "style" in ck:
+            self.style.load_state_dict(ck["style"])
 
     def _load_resume(self) -> None:
         ck = torch.load(self.run_dir / "resume.pt", map_location="cpu", weights_only=False)
@@ -103,8 +110,6 @@ class Trainer:
         self.generator.set_state(ck["generator"])
         self.iteration, self.samples, self.wall = ck["iteration"], ck["samples"], ck["wall"]
         self.best_success = ck["best_success"]
-        if "style" in ck:
-            self.style.load_state_dict(ck["style"])
         self._load_extra_state(ck)
         self.obs = self.env.observe()
         self._truncate_log()
@@ -245,8 +250,11 @@ class DistillTrainer(Trainer):
         if not cfg.distill.enabled:
             raise ValueError("DistillTrainer needs distill.walk_teacher")
         self.teachers = Teachers(cfg.distill, cfg.env)
-        self.buffer = LabelBuffer(cfg.distill.buffer, cfg.env.obs_size, self.teachers.walk.n_actions)
         super().__init__(cfg, run_dir, resume)
+
+    def _setup_learning(self) -> None:
+        """The teachers' labels of the student's states (no rollout storage, no style reward)."""
+        self.buffer = LabelBuffer(self.cfg.distill.buffer, self.cfg.env.obs_size, self.teachers.walk.n_actions)
 
     def _optimizer(self) -> torch.optim.Optimizer:
         return torch.optim.Adam(self.model.actor.parameters(), lr=self.cfg.distill.lr)
