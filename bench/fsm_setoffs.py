@@ -29,8 +29,18 @@ def setoffs(rows: list[dict], source: str, target: str, fall_state: str, window:
         if r["to"] == source:
             before = r["from"] or "start"
         if r["from"] == source and r["to"] == target:
-            later = [n for n in rows[i + 1:] if n["to"] == fall_state]
-            yield before, bool(later) and later[0]["time"] - r["time"] < window
+            yield before, _falls_first(rows[i + 1:], source, fall_state, r["time"] + window)
+
+
+def _falls_first(rows: list[dict], source: str, fall_state: str, until: float) -> bool:
+    """Whether the machine enters fall_state before `until` and before it comes back to source
+    (a fall after the next set-off is that one's)."""
+    for r in rows:
+        if r["time"] >= until or r["to"] == source:
+            return False
+        if r["to"] == fall_state:
+            return True
+    return False
 
 
 def main() -> None:
@@ -40,7 +50,9 @@ def main() -> None:
     ap.add_argument("--fall-state", default="get_up", help="the state a fall enters")
     ap.add_argument("--window", type=float, default=2.0, help="simulation seconds after a set-off")
     args = ap.parse_args()
-    source, target = args.setoff.split(":")
+    source, _, target = args.setoff.partition(":")
+    if not source or not target:
+        ap.error(f"--setoff takes FROM:TO, got {args.setoff!r}")
     files = sorted(f for d in args.dirs for f in d.glob("episode_*/transitions.jsonl"))
     if not files:
         raise SystemExit(f"no episode_*/transitions.jsonl under {', '.join(map(str, args.dirs))}")

@@ -1,8 +1,8 @@
 # Curriculum step 23: step 21's PPO on A2's mix (the sword arm alone from the clip, crouched
 # backward joystick commands), now from the checkpoint shipped in session 12 (step 22, a DAgger
 # student of step 21 among others: `git show cc83ab4:checkpoints/mhc_policy.pt >
-# runs/checkpoint_cc83ab4.pt`), with step 22's share of fallen starts (0.3): in FSM A2 most falls
-# (55-80%) come within 2 s of setting off again after a get-up.
+# runs/checkpoint_cc83ab4.pt`), with step 22's share of fallen starts (0.3): in FSM A2, 169 of the 260
+# set-offs after a get-up in 120 runs fell within 2 s (tasks/a2_crouch_walk_backwards.fsm.yaml).
 env:
   n_envs: 128
   nthread: 2

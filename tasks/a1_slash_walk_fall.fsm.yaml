@@ -4,9 +4,10 @@
 # The controller turns far better standing than slashing (step-6 checkpoint, 20 goals 5-10 m
 # away: 7/20 arrived when it started slashing at once, most failures circling near the start
 # with the goal behind it), so it first faces the goal, and between two slashes faces it again
-# when it has drifted more than off_course off it. A fall on the way is not the end (as in A2): it
-# gets up and faces the goal again; each of the step-6 checkpoint's 6 failures in 40 runs on an
-# AVX2 EPYC had it lying 7-19 s under the slash-and-walk directive, which it does not rise from.
+# when it has drifted more than off_course off it. A fall on the way is not the end: it
+# gets up and faces the goal again (a get-up that fails ends the run; A2 tries it again); each
+# of the step-6 checkpoint's 6 failures in 40 runs on an AVX2 EPYC had it lying 7-19 s under the
+# slash-and-walk directive, which it does not rise from.
 name: a1_slash_walk_fall
 description: Walk to the goal while slashing, then fall down and get up.
 parameters:

@@ -16,8 +16,8 @@
 # again within 2 s (169 of 260 in 120 runs; from the start pose, 0 of 120; bench/fsm_setoffs.py):
 # the stand it rises to is not steady. Holding it 0.5-1 s first (under idle, the rise joystick
 # or an Idle_Battle catch-up), turning at the standing height, a 0.6 m crouch, backing off without
-# the swing first, or retrying a get-up that fails instead of ending, did no better either
-# (docs/model_card.md, 'Session 14').
+# the swing first, or, within 60 s, retrying a get-up that fails instead of ending, did no better
+# either (docs/model_card.md, 'Session 14').
 # Backing up crouched at ~0.2 m/s, a 10 m goal takes 50 s of walking alone, and each fall costs
 # a get-up: with 120 s instead of 60, and the get-up tried again when it has not stood within
 # its 10 s instead of giving up, 116 of 120 runs arrive (seeds 0-19 ... 500-519), 96 of them
@@ -68,7 +68,14 @@ states:
     machine: get_up_and_stand.fsm.yaml
     transitions:
       - {to: turn_away, guard: "sub_done and sub_success"}
-      - {to: get_up, guard: sub_done}   # not up within the sub-machine's 10 s: again
+      - {to: get_up_again, guard: sub_done}   # not up within the sub-machine's 10 s
+  get_up_again:   # the same get-up, not another fall
+    on_entry:
+      - log: "not up at t={time}; getting up again"
+    machine: get_up_and_stand.fsm.yaml
+    transitions:
+      - {to: turn_away, guard: "sub_done and sub_success"}
+      - {to: get_up_again, guard: sub_done}
   arrived:
     final: true
     success: true

@@ -13,7 +13,7 @@ description: Get up after a fall and stand; succeeds once the pelvis is above st
 parameters:
   stand_pelvis: 0.7     # m: standing, the pelvis above this (env.GOT_UP_PELVIS)
   rise_height: 0.9      # m: the pelvis height asked for to stand up from a crouch
-  settle: 1.0           # s: off the ground this long before it is asked to stand up
+  settle: 1.0           # s: in get_off_the_ground (time down included) before it is asked to stand up
 start: {pose: fallen}   # run on its own, a get-up trial from a dropped pose (unused as a sub-machine)
 tick: 0.1
 timeout: 10.0

@@ -22,3 +22,10 @@ def test_setoffs_split_by_what_came_before_and_the_window(tmp_path):
     assert list(setoffs(top, "turn_away", "crouch_swing", "get_up", 2.0)) == [
         ("start", False), ("get_up", True), ("get_up", False)]
     assert [f for _, f in setoffs(top, "turn_away", "crouch_swing", "get_up", 5.0)] == [False, True, True]
+
+
+def test_a_fall_after_the_next_set_off_is_that_ones():
+    rows = [_row(0.0, None, "turn_away"), _row(1.0, "turn_away", "crouch_swing"),
+            _row(1.5, "crouch_swing", "turn_away"), _row(2.0, "turn_away", "crouch_swing"),  # off course: again
+            _row(2.5, "crouch_swing", "get_up")]
+    assert list(setoffs(rows, "turn_away", "crouch_swing", "get_up", 2.0)) == [("start", False), ("crouch_swing", True)]

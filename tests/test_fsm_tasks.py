@@ -10,7 +10,7 @@ from fsm.compiler import Catalog
 from fsm.io import load_file
 from fsm.runner import Runner
 from mhc_core.directives.masks import PRESETS
-from test_fsm_standins import REAL_CLIPS, REGISTRY, PointMassExecutor
+from test_fsm_standins import REAL_CLIPS, REGISTRY, PointMassExecutor, _parts
 
 TASKS = Path(__file__).resolve().parent.parent / "tasks"
 REQUIRED = ["go_to_location", "a1_slash_walk_fall", "a2_crouch_walk_backwards",
@@ -47,10 +47,10 @@ class StaysCrouched(PointMassExecutor):
     def step(self, directive, events):
         was_down = self.fallen
         super().step(directive, events)
-        lower = directive.args["lower"] if directive.kind == "combine" else directive
+        lower = _parts(directive)[1]
         if was_down and not self.fallen:
             self.crouched = True
-        if lower.kind == "joystick" and (lower.args["height"] or 0.0) >= 0.85:
+        if lower is not None and lower.kind == "joystick" and (lower.args["height"] or 0.0) >= 0.85:
             self.crouched = False
         if self.crouched:
             self.pos[2] = self.CROUCH
@@ -152,7 +152,8 @@ def test_a2_crouch_walks_toward_the_goal_facing_away():
 
 
 class FallsOnceSwinging(PointMassExecutor):
-    """A point mass that falls once, 1.5 s into crouch-walking while swinging, and gets up 1 s later."""
+    """A point mass that falls once, 1.5 s into crouch-walking while swinging, and gets up
+    recover_seconds (default 1 s) later."""
 
     def step(self, directive, events):
         super().step(directive, events)
@@ -180,8 +181,11 @@ def test_a2_tries_the_get_up_again_when_it_does_not_stand_in_time():
     visited = states_visited(record)
     assert record.success
     i = visited.index("get_up")
-    assert visited[i + 1] == "get_up" and visited[i + 2] == "turn_away"
-    assert states_visited(record, "a2_crouch_walk_backwards/get_up")[-1] == "standing"
+    assert visited[i + 1] == "get_up_again" and visited[i + 2] == "turn_away"
+    assert states_visited(record, "a2_crouch_walk_backwards/get_up_again")[-1] == "standing"
+    messages = [m["message"] for m in record.messages]
+    assert any("fall 1" in m for m in messages) and not any("fall 2" in m for m in messages)  # one fall
+    assert any("getting up again" in m for m in messages)
 
 
 @needs_dataset

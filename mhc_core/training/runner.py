@@ -91,13 +91,13 @@ class Trainer:
         atomic_save({"model": self.model.state_dict(), "opt": self.opt.state_dict(), "env": self.env.get_state(),
                      "torch_rng": torch.get_rng_state(), "generator": self.generator.get_state(),
                      "iteration": self.iteration, "samples": self.samples, "wall": self.wall,
-                     "best_success": self.best_success, **self._extra_state()},
+                     "best_success": self.best_success, **self._learning_state()},
                     self.run_dir / "resume.pt")
 
-    def _extra_state(self) -> dict:
+    def _learning_state(self) -> dict:
         return {"style": self.style.state_dict()}
 
-    def _load_extra_state(self, ck: dict) -> None:
+    def _load_learning_state(self, ck: dict) -> None:
         if "style" in ck:
             self.style.load_state_dict(ck["style"])
 
@@ -110,7 +110,7 @@ class Trainer:
         self.generator.set_state(ck["generator"])
         self.iteration, self.samples, self.wall = ck["iteration"], ck["samples"], ck["wall"]
         self.best_success = ck["best_success"]
-        self._load_extra_state(ck)
+        self._load_learning_state(ck)
         self.obs = self.env.observe()
         self._truncate_log()
 
@@ -259,10 +259,10 @@ class DistillTrainer(Trainer):
     def _optimizer(self) -> torch.optim.Optimizer:
         return torch.optim.Adam(self.model.actor.parameters(), lr=self.cfg.distill.lr)
 
-    def _extra_state(self) -> dict:
+    def _learning_state(self) -> dict:
         return {"labels": self.buffer.state_dict()}
 
-    def _load_extra_state(self, ck: dict) -> None:
+    def _load_learning_state(self, ck: dict) -> None:
         self.buffer.load_state_dict(ck["labels"])
 
     def collect(self) -> dict:
