@@ -247,3 +247,11 @@ def test_a_blend_keeps_the_second_policys_exploration_noise(tmp_path):
     model, _, _ = blend_policies(tmp_path / "p0.pt", tmp_path / "p1.pt", 0.5)
     assert torch.allclose(model.log_std, torch.full_like(model.log_std, -2.3))
     assert model.cfg.log_std == -2.3
+
+
+@pytest.mark.parametrize("path", sorted((REPO_ROOT / "configs").glob("*.yaml")), ids=lambda p: p.name)
+def test_every_committed_config_loads(path):
+    # The model card cites each config as the command that reproduces a step: a renamed field
+    # would otherwise surface only when someone reruns it.
+    cfg = config_io.load(TrainConfig, path)
+    assert cfg.run.name
