@@ -137,20 +137,28 @@ def eval_report(results_dir, no_videos, video_seconds):
 @eval_group.command("stage1")
 @click.option("--checkpoint", type=click.Path(exists=True, dir_okay=False), default=None)
 @click.option("--seed", type=int, default=0)
-@click.option("--out", type=click.Path(dir_okay=False), default="results/eval/stage1.json", show_default=True)
+@click.option("--out", type=click.Path(dir_okay=False), default=None,
+              help="[default: results/eval/stage1.json; with --only, results/eval/stage1_CHECK[_CHECK...].json]")
 @click.option("--height", type=click.FloatRange(0.3, 1.2), default=None,
               help="pelvis height of the joystick commands (default: the builders' STAND_HEIGHT)")
-def eval_stage1(checkpoint, seed, out, height):
+@click.option("--only", multiple=True, help="run only this check (repeatable), e.g. --only clips")
+def eval_stage1(checkpoint, seed, out, height, only):
     """Issue 4's Stage-1 capability checks (joystick walking, turning, staying up, crouching,
     clips, getting up) with the executor; JSON to OUT."""
     import json
     from pathlib import Path
 
-    from mhc_core.evaluation.stage1 import stage1_checks
+    from mhc_core.evaluation.stage1 import stage1_checks, validate_checks
     from mhc_core.machine import describe
 
-    result = stage1_checks(checkpoint, seed, height=height)
+    try:
+        validate_checks(only)
+    except ValueError as exc:
+        raise click.BadParameter(str(exc), param_hint="--only") from None
+    result = stage1_checks(checkpoint, seed, height=height, only=tuple(only) or None)
     result["machine"] = describe()
+    # a partial run never overwrites the full results file unless asked to
+    out = out or ("results/eval/stage1_" + "_".join(only) + ".json" if only else "results/eval/stage1.json")
     Path(out).parent.mkdir(parents=True, exist_ok=True)
     Path(out).write_text(json.dumps(result, indent=2))
     click.echo(json.dumps(result["targets"], indent=2))

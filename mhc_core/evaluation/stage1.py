@@ -181,27 +181,45 @@ def _getup(ex: MHCExecutor, seed: int) -> dict:
             "ended_up_rate": float(np.mean([c["ended_up"] for c in cases])), "cases": cases}
 
 
+CHECKS = ("walk_run", "root_follow", "turn", "stay_up_20s", "crouch_walk", "clips", "getup", "backward_upper")
+# Each target: (the check it reads, whether that check's result meets it)
+TARGETS = {
+    "velocity_error_below_0.2": ("walk_run", lambda r: r["mean_velocity_error_m_s"] < 0.2),
+    "turn_within_2s": ("turn", lambda r: r["within_2s"] >= 0.95),
+    "stay_up_95": ("stay_up_20s", lambda r: r["stay_up_rate"] >= 0.95),
+    "clips_success_0.8": ("clips", lambda r: r["success"] >= 0.8),
+    "getup_0.8": ("getup", lambda r: r["got_up_rate"] >= 0.8),
+}
+
+
+def validate_checks(only) -> None:
+    unknown = sorted(set(only or ()) - set(CHECKS))
+    if unknown:
+        raise ValueError(f"unknown Stage-1 check(s) {unknown}; known: {list(CHECKS)}")
+
+
 def stage1_checks(checkpoint=None, seed: int = 0, n: int = 8, stay_up_episodes: int = 20,
-                  height: float | None = None) -> dict:
+                  height: float | None = None, only: tuple[str, ...] | None = None) -> dict:
     """`n` get-up trials; `stay_up_episodes` 20 s episodes (the issue's target is over 20: with 8 the
-    rate moved 0.75-1.0 between seeds); joystick commands at pelvis `height` (default: STAND_HEIGHT)."""
+    rate moved 0.75-1.0 between seeds); joystick commands at pelvis `height` (default: STAND_HEIGHT).
+    `only`: the CHECKS to run (default all); `targets` then covers those alone."""
+    validate_checks(only)
     height = STAND_HEIGHT if height is None else float(height)
-    one = MHCExecutor(checkpoint, n=1, seed=seed)
-    batch = MHCExecutor(checkpoint, n=n, seed=seed)
-    result = {
-        "joystick_height_m": height,
-        "walk_run": _velocity_error(MHCExecutor(checkpoint, n=4, seed=seed), [0.5, 0.8, 1.2, 1.5], height=height),
-        "root_follow": _root_follow(MHCExecutor(checkpoint, n=len(ROOT_FOLLOW_CLIPS), seed=seed)),
-        "turn": _turn(MHCExecutor(checkpoint, n=4, seed=seed), [np.pi / 2, -np.pi / 2, np.pi, 3 * np.pi / 4], height),
-        "stay_up_20s": _stay_up(MHCExecutor(checkpoint, n=stay_up_episodes, seed=seed), seed, height=height),
-        "crouch_walk": _crouch(MHCExecutor(checkpoint, n=2, seed=seed)),
-        "clips": _clips(one),
-        "getup": _getup(batch, seed),
-        "backward_upper": _backward_upper(checkpoint=checkpoint, seed=seed),
+
+    def ex(k: int) -> MHCExecutor:
+        return MHCExecutor(checkpoint, n=k, seed=seed)
+
+    run = {
+        "walk_run": lambda: _velocity_error(ex(4), [0.5, 0.8, 1.2, 1.5], height=height),
+        "root_follow": lambda: _root_follow(ex(len(ROOT_FOLLOW_CLIPS))),
+        "turn": lambda: _turn(ex(4), [np.pi / 2, -np.pi / 2, np.pi, 3 * np.pi / 4], height),
+        "stay_up_20s": lambda: _stay_up(ex(stay_up_episodes), seed, height=height),
+        "crouch_walk": lambda: _crouch(ex(2)),
+        "clips": lambda: _clips(ex(1)),
+        "getup": lambda: _getup(ex(n), seed),
+        "backward_upper": lambda: _backward_upper(checkpoint=checkpoint, seed=seed),
     }
-    result["targets"] = {"velocity_error_below_0.2": result["walk_run"]["mean_velocity_error_m_s"] < 0.2,
-                         "turn_within_2s": result["turn"]["within_2s"] >= 0.95,
-                         "stay_up_95": result["stay_up_20s"]["stay_up_rate"] >= 0.95,
-                         "clips_success_0.8": result["clips"]["success"] >= 0.8,
-                         "getup_0.8": result["getup"]["got_up_rate"] >= 0.8}
+    result = {"joystick_height_m": height}
+    result.update({name: run[name]() for name in CHECKS if only is None or name in only})
+    result["targets"] = {t: met(result[check]) for t, (check, met) in TARGETS.items() if check in result}
     return result

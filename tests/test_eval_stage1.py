@@ -1,0 +1,34 @@
+import json
+
+import pytest
+from click.testing import CliRunner
+
+from mhc_core.cli import main
+from mhc_core.evaluation.stage1 import CHECKS, TARGETS, stage1_checks
+
+
+def test_only_runs_the_named_checks_and_their_targets():
+    result = stage1_checks(only=("turn",))
+    assert set(result) == {"joystick_height_m", "turn", "targets"}
+    assert set(result["targets"]) == {"turn_within_2s"}
+    assert result["targets"]["turn_within_2s"] == (result["turn"]["within_2s"] >= 0.95)
+
+
+def test_every_target_reads_a_check():
+    assert {check for check, _ in TARGETS.values()} <= set(CHECKS)
+
+
+def test_unknown_check_is_refused_before_anything_runs():
+    with pytest.raises(ValueError, match=r"unknown Stage-1 check\(s\) \['clip'\]; known: .*'clips'"):
+        stage1_checks(only=("clip",))
+
+
+def test_cli_only_writes_its_own_file_and_names_a_bad_check(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    bad = CliRunner().invoke(main, ["eval", "stage1", "--only", "clip"])
+    assert bad.exit_code != 0 and "--only" in bad.output and "'clips'" in bad.output
+    ok = CliRunner().invoke(main, ["eval", "stage1", "--only", "crouch_walk"])
+    assert ok.exit_code == 0, ok.output
+    assert not (tmp_path / "results/eval/stage1.json").exists()  # the full results file is left alone
+    written = json.loads((tmp_path / "results/eval/stage1_crouch_walk.json").read_text())
+    assert "crouch_walk" in written and "clips" not in written
