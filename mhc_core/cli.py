@@ -188,12 +188,13 @@ def run_directive(spec, seconds, out, checkpoint, pose, seed, video):
 @click.argument("csvs", nargs=-1, type=click.Path(exists=True, dir_okay=False), required=True)
 @click.option("--out", type=click.Path(dir_okay=False), required=True)
 @click.option("--x", "x_axis", type=click.Choice(["wall_s", "samples"]), default="wall_s")
-def curves(csvs, out, x_axis):
+@click.option("--chain", is_flag=True, help="each CSV goes on from the one before (warm-started steps, in order)")
+def curves(csvs, out, x_axis, chain):
     """Plot training learning curves (progress.csv files) side by side into one PNG."""
     from mhc_core.training.curves import plot_curves
 
     try:
-        click.echo(f"wrote {plot_curves([Path(c) for c in csvs], Path(out), x_axis)}")
+        click.echo(f"wrote {plot_curves([Path(c) for c in csvs], Path(out), x_axis, chain)}")
     except (KeyError, ValueError) as exc:  # not a learning-curve CSV
         raise click.ClickException(str(exc))
 

@@ -1,6 +1,6 @@
 import csv
 
-from mhc_core.training.curves import panels_with_data, plot_curves, read_curve
+from mhc_core.training.curves import chain_offsets, panels_with_data, plot_curves, read_curve
 
 
 def _write(path, fields, rows):
@@ -21,3 +21,14 @@ def test_a_panel_is_drawn_only_where_some_file_has_its_column(tmp_path):
     keys = [k for k, _ in panels_with_data([read_curve(ppo), read_curve(distil)])]
     assert keys == ["track", "episode_length", "distill_loss"]  # getup_rate has no value in either
     assert plot_curves([ppo, distil], tmp_path / "curves.png").stat().st_size > 1000
+
+
+def test_chained_runs_each_start_where_the_one_before_ended(tmp_path):
+    rows = lambda xs: [{"samples": x, "wall_s": x / 10, "track": 0.1} for x in xs]  # noqa: E731
+    a = _write(tmp_path / "a.csv", ["samples", "wall_s", "track"], rows([100, 200, 300]))
+    b = _write(tmp_path / "b.csv", ["samples", "wall_s", "track"], rows([50, 150]))
+    c = _write(tmp_path / "c.csv", ["samples", "wall_s", "track"], rows([10]))
+    curves = [read_curve(p) for p in (a, b, c)]
+    assert chain_offsets(curves, "samples") == [0.0, 300.0, 450.0]
+    assert chain_offsets(curves, "wall_s") == [0.0, 30.0, 45.0]
+    assert plot_curves([a, b, c], tmp_path / "chained.png", "samples", chain=True).stat().st_size > 1000
