@@ -95,23 +95,29 @@ def _crouch(ex: MHCExecutor) -> dict:
             "stay_up_rate": float(np.mean([not o.state.fallen for o in out]))}
 
 
+def track_clip(ex: MHCExecutor, name: str) -> tuple[np.ndarray, np.ndarray]:
+    """Humanoid 0 follows clip `name`'s full directive from its first pose: (simulated, clip) global
+    body positions, (T, 17, 3) each, frame 0 (placed there) left out, as the evaluation harness
+    leaves it out."""
+    ex.reset_batch(poses=[f"{name}@0"] * ex.n)
+    d = clip(name)
+    ex.execute_batch([d] * ex.n, d.duration)
+    ref = ex.env.values[0, : ex.env.length[0], :]
+    g = ref[:, LAYOUT.slices["global_pos"]].reshape(-1, 17, 3)
+    body = _body_positions(ex, np.array([q for q in ex.trajectories[0].qpos]))
+    # body[k] is the state after k steps, which the env compares with directive row k
+    n = min(len(g), len(body))
+    return body[1:n], g[1:n]
+
+
 def _clips(ex: MHCExecutor) -> dict:
     rows = []
     for name in CLIPS:
-        ex.reset_batch(poses=[f"{name}@0"] * ex.n)
-        d = clip(name)
-        ex.execute_batch([d] * ex.n, d.duration)
-        ref = ex.env.values[0, : ex.env.length[0], :]
-        g = ref[:, LAYOUT.slices["global_pos"]].reshape(-1, 17, 3)
-        sim = np.array([q for q in ex.trajectories[0].qpos])
-        body = _body_positions(ex, sim)
-        # body[k] is the state after k steps, which the env compares with directive row k; frame 0
-        # (placed there) is left out, as the evaluation harness leaves it out
-        n = min(len(g), len(body))
-        m = episode_metrics(body[1:n], g[1:n], ex.control_dt)
+        body, g = track_clip(ex, name)
+        m = episode_metrics(body, g, ex.control_dt)
         # the lowest pelvis against the clip's own: a slash that ends on the ground fell
         rows.append({"clip": name, "success": m.success, "mpjpe_mm": m.mpjpe_mm,
-                     "pelvis_min_m": float(body[1:n, 0, 2].min()), "clip_pelvis_min_m": float(g[1:n, 0, 2].min())})
+                     "pelvis_min_m": float(body[:, 0, 2].min()), "clip_pelvis_min_m": float(g[:, 0, 2].min())})
     return {"cases": rows, "success": float(np.mean([r["success"] for r in rows]))}
 
 
