@@ -1,9 +1,9 @@
 # Curriculum step 24b, session 16: step 24 (configs/stage1_clip_teacher.yaml) went on from its
 # snapshot 675 with a larger step and shorter episodes. In step 24 the adaptive learning rate sat at
-# its 6e-6-9e-6 floor for the whole run: with the fixed action std exp(-2.9) = 0.055 a KL of 0.01
-# is a mean change of about 0.008, and the episodes (12 short clips concatenated to 300 steps) all
-# ended on drift at ~55 steps, where one clip's last pose jumps to the next's first. Here
-# desired_kl 0.05 and 120-step episodes (mostly one clip).
+# its 4e-6-9e-6 floor for the whole run: with the fixed action std exp(-2.9) = 0.055 a KL of 0.01
+# is a mean change of about 0.008 in one action, and every episode ended early (~55 steps), where
+# 12 short clips concatenated to 300 steps jump from one clip's last pose to the next's first. Here
+# desired_kl 0.05 and 120-step episodes (mostly one clip); they too ended at ~55 steps.
 env:
   n_envs: 128
   nthread: 2
