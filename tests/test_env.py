@@ -465,3 +465,39 @@ def test_lazily_placed_rows_are_those_of_a_full_write(lib):
     for i in released:
         np.testing.assert_array_equal(env.values[i], expected[i])  # every row, from the old entry
     env.close()
+
+
+def test_an_episode_ended_by_drifting_says_so_with_its_clip(lib):
+    """The auto-reset info names the cause (drift rule) and the clip the episode was on."""
+    env = MHCEnv(dataclasses.replace(SMALL, n_envs=1, terminate_on_fall=False), library=lib)
+    env.reset()
+    d = hold_directive(lib, *BALANCED, 31)
+    env.place([0], d.qpos[:1], d.qvel[:1])
+    env.set_directive(0, _moved(d, 0.8).with_mask(preset("full")))
+    out = env.step(np.zeros((1, 31)))
+    assert out.terminated[0] and out.info["episode_drifted"].tolist() == [True]
+    assert out.info["episode_clip"] == [d.label] and out.info["episode_since_jump"].tolist() == [1]
+    env.close()
+
+
+def test_an_ending_episode_names_the_segment_holding_its_last_step(env):
+    saved = env.segments[0], env.t[0]
+    env.segments[0] = (("A", 0), ("B", 10))
+    for t, expected in [(9, ("A", 9)), (10, ("B", 0)), (12, ("B", 2))]:
+        env.t[0] = t
+        clips, since = env._ending_segments(np.array([0]))
+        assert (clips[0], int(since[0])) == expected
+    env.segments[0], env.t[0] = saved
+
+
+def test_bank_entries_record_their_segments_and_resets_take_them(lib):
+    cfg = dataclasses.replace(SMALL, episode=dataclasses.replace(SMALL.episode, segment_frames=(20, 40), length=120,
+                                                               mplus_prob=0.0))
+    env = MHCEnv(cfg, library=lib)
+    env.reset()
+    for entry in env.bank.segments:
+        labels, firsts = zip(*entry)
+        assert firsts[0] == 0 and list(firsts) == sorted(firsts) and firsts[-1] < 120 and len(entry) >= 3
+        assert all(label in lib.names for label in labels)
+    assert all(seg in env.bank.segments for seg in env.segments)
+    env.close()

@@ -1,6 +1,7 @@
 import csv
 import dataclasses
 
+import numpy as np
 import pytest
 import torch
 
@@ -255,3 +256,15 @@ def test_every_committed_config_loads(path):
     # would otherwise surface only when someone reruns it.
     cfg = config_io.load(TrainConfig, path)
     assert cfg.run.name
+
+
+def test_the_episode_tally_separates_drift_terminations_from_all_terminations():
+    from mhc_core.training.runner import EpisodeTally
+
+    tally = EpisodeTally()
+    tally.add({"episode_length": np.array([10, 20, 30, 40]), "episode_terminated": np.array([True, True, True, False]),
+               "episode_drifted": np.array([True, False, True, False]),
+               "episode_fallen_start": np.zeros(4, bool), "episode_got_up": np.zeros(4, bool)})
+    tally.add({})  # a step where no episode ended
+    row = tally.row()
+    assert (row["episode_length"], row["fall_rate"], row["drift_rate"], row["getup_rate"]) == (25.0, 0.75, 0.5, "")

@@ -128,15 +128,19 @@ class DirectiveBank:
         self.seeds = [int(s) for s in rng.integers(2**63, size=size)]
         self.table = np.empty((size, cfg.length, LAYOUT.size), np.float32)
         self.items: list[Directive] = [None] * size  # type: ignore[list-item]
+        # Each entry's segments as (clip label, first step): which clip an episode was on when it ended
+        self.segments: list[tuple[tuple[str, int], ...]] = [()] * size
         for slot, seed in enumerate(self.seeds):
             self._fill(slot, seed)
 
-    def _make(self, seed: int) -> Directive:
+    def _make(self, seed: int) -> tuple[Directive, tuple[tuple[str, int], ...]]:
         segments = sample_segments(self.source, np.random.default_rng(seed), self.cfg)
-        return concatenate(segments).slice(0, self.cfg.length)
+        starts = np.cumsum([0] + [s.length for s in segments[:-1]])
+        return concatenate(segments).slice(0, self.cfg.length), tuple(
+            (s.label, int(t)) for s, t in zip(segments, starts))
 
     def _fill(self, slot: int, seed: int) -> None:
-        d = self._make(seed)
+        d, self.segments[slot] = self._make(seed)
         self.table[slot] = d.values
         object.__setattr__(d, "values", self.table[slot])  # its table row: one copy of the bank in memory
         self.seeds[slot], self.items[slot] = seed, d
@@ -167,7 +171,7 @@ class DirectiveBank:
         What place(d, yaw, d's start).with_mask(mask) gives, without building Directive objects:
         a reset needs only the masked values and the first frame's pose (the bank's entries were
         validated when made), and transforming all frames' qpos cost ~1 ms per reset."""
-        slot = int(rng.integers(len(self.items)))
+        slot = entry = int(rng.integers(len(self.items)))
         d = self.items[slot]
         yaw = rng.uniform(-np.pi, np.pi) if episode_cfg.random_yaw else 0.0
         source = d.values
@@ -190,7 +194,7 @@ class DirectiveBank:
             values = place_values(np.empty_like(d.values) if out is None else out, source, place, mask)
             slot = -1
         return EpisodeStart(values, mask, label, transform_qpos(d.qpos[:1], yaw, pivot, np.zeros(2))[0],
-                            transform_qvel(d.qvel[:1], yaw)[0], slot, place)
+                            transform_qvel(d.qvel[:1], yaw)[0], slot, place, self.segments[entry])
 
 
 @dataclass(frozen=True)
@@ -203,3 +207,4 @@ class EpisodeStart:
     qvel0: np.ndarray  # (37,)
     slot: int = -1  # the bank entry whose rows place_rows places (lazily), else -1
     placement: np.ndarray | None = None  # (cos, sin, pivot x, pivot y) float32, with slot
+    segments: tuple[tuple[str, int], ...] = ()  # its clips as (label, first step)

@@ -156,6 +156,7 @@ class MHCEnv:
         self.prev_actions = np.zeros((self.n, self.model.nu), np.float32)
         self.path_xy = np.zeros((self.n, 2))  # where the directive's given root velocities lead (world xy)
         self.labels = [""] * self.n
+        self.segments: list[tuple[tuple[str, int], ...]] = [()] * self.n  # each episode's clips: (label, first step)
         self.episode_return = np.zeros(self.n)
         self.blowups = 0
         self._window = np.asarray(cfg.window)
@@ -181,6 +182,7 @@ class MHCEnv:
         self._place_rows(np.full(self.n, self.values.shape[1]))
         st = {k: getattr(self, k).copy() for k in self._ARRAYS}
         st.update(physics=self.physics.state.copy(), sensors=self.physics._sensors.copy(), labels=list(self.labels),
+                  segments=list(self.segments),
                   blowups=self.blowups, rng=self.rng.bit_generator.state, bank_seeds=list(self.bank.seeds))
         return st
 
@@ -192,6 +194,7 @@ class MHCEnv:
         self.physics.state[...] = st["physics"]
         self.physics._sensors[...] = st["sensors"]
         self.labels, self.blowups = list(st["labels"]), int(st["blowups"])
+        self.segments = list(st.get("segments", [()] * self.n))  # a state saved before segments were kept has none
         self.rng.bit_generator.state = st["rng"]
         self.bank.restore(st["bank_seeds"])
         self.state = self.physics.read()
@@ -202,6 +205,7 @@ class MHCEnv:
     def set_directive(self, i: int, d: Directive) -> None:
         """Give humanoid i a new directive, starting at its first step (does not move the humanoid)."""
         self._write_directive(i, d.values, d.mask, d.label)
+        self.segments[i] = ((d.label, 0),)
 
     def _write_directive(self, i: int, values: np.ndarray, mask: np.ndarray, label: str) -> None:
         L = min(len(values), self.max_len)
@@ -239,6 +243,7 @@ class MHCEnv:
             else:
                 self._directive_written(i, self.max_len, start.mask, start.label)
             qpos[k], qvel[k] = start.qpos0, start.qvel0
+            self.segments[i] = start.segments
             self.grace[i] = 0
             self.fallen_start[i] = self.got_up[i] = False
             if self.fallen_pool is not None and self.rng.random() < self.cfg.fallen_init_prob:
@@ -261,6 +266,18 @@ class MHCEnv:
         if users.any():
             self._place_rows(np.where(users, self.values.shape[1], 0))
             self._slot[users] = -1
+
+    def _ending_segments(self, ids: np.ndarray) -> tuple[list[str], np.ndarray]:
+        """For humanoids `ids` ending their episodes now: the clip each was on (its segment's label)
+        and the steps since that segment began (since the last jump between clips, or the start):
+        the segment holding directive step t, the one the last step tracked."""
+        clips, since = [], np.zeros(len(ids), np.int64)
+        for k, i in enumerate(ids):
+            t = int(self.t[i])
+            label, first = next(((lb, f) for lb, f in reversed(self.segments[i]) if f <= t), ("", 0))
+            clips.append(label)
+            since[k] = t - first
+        return clips, since
 
     def place(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray) -> None:
         """Put humanoids in given states (the executor's reset)."""
@@ -344,8 +361,10 @@ class MHCEnv:
         terminated = blown.copy()
         if self.cfg.terminate_on_fall:
             terminated |= (self.fallen_steps > self.cfg.max_fallen_steps) & (self.grace == 0)
+        drifted = np.zeros(self.n, bool)
         if self.cfg.terminate_on_drift:
-            terminated |= self.drifted(s, ref_next) & (self.grace == 0)
+            drifted = self.drifted(s, ref_next) & (self.grace == 0)
+            terminated |= drifted
         truncated = (self.t >= self.length) & ~terminated
         self.t = np.minimum(self.t, self.length)  # without auto-reset a finished directive holds its last step
         self.episode_return += reward
@@ -361,6 +380,8 @@ class MHCEnv:
             info["episode_terminated"] = terminated[ids].copy()
             info["episode_fallen_start"] = self.fallen_start[ids].copy()
             info["episode_got_up"] = self.got_up[ids].copy()
+            info["episode_drifted"] = drifted[ids]  # ended by the drift rule (possibly the fall rule too)
+            info["episode_clip"], info["episode_since_jump"] = self._ending_segments(ids)
             self._reset_ids(ids)
             # Only the reset rows changed: read and observe those alone.
             fresh = self.physics.read(ids)

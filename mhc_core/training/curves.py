@@ -10,6 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 PANELS = (("track", "mean tracking reward per step"), ("episode_length", "episode length (steps)"),
+          ("drift_rate", "episodes ended by the drift rule (share)"),
           ("eval_mpjpe_mm", "quick-eval MPJPE (mm)"), ("eval_success", "quick-eval success"),
           ("getup_rate", "fallen starts up again (pelvis > 0.7 m)"),
           ("distill_loss", "distillation loss (squared action error)"))

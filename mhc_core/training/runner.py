@@ -27,26 +27,29 @@ from mhc_core.training.storage import RolloutStorage
 from mhc_core.training.style import StyleReward
 
 CSV_FIELDS = ("iteration", "samples", "wall_s", "samples_per_s", "reward", "track", "style", "episode_length",
-              "fall_rate", "getup_rate", "approx_kl", "clip_frac", "lr", "value_loss", "eval_success", "eval_mpjpe_mm",
+              "fall_rate", "drift_rate", "getup_rate", "approx_kl", "clip_frac", "lr", "value_loss", "eval_success", "eval_mpjpe_mm",
               "blowups", "distill_loss", "distill_loss_down", "down_frac")
 
 
 class EpisodeTally:
-    """The episodes that ended during a rollout: lengths, falls, and fallen starts up again."""
+    """The episodes that ended during a rollout: lengths, terminations (`fall_rate`: by the fall
+    rule, the drift rule or a blow-up; `drift_rate`: by the drift rule), fallen starts up again."""
 
     def __init__(self):
-        self.lengths, self.falls, self.fallen_starts, self.got_up = [], 0, 0, 0
+        self.lengths, self.falls, self.drifts, self.fallen_starts, self.got_up = [], 0, 0, 0, 0
 
     def add(self, info: dict) -> None:
         if "episode_length" in info:
             self.lengths += list(info["episode_length"])
             self.falls += int(info["episode_terminated"].sum())
+            self.drifts += int(info["episode_drifted"].sum())
             self.fallen_starts += int(info["episode_fallen_start"].sum())
             self.got_up += int(info["episode_got_up"].sum())
 
     def row(self) -> dict:
         return {"episode_length": float(np.mean(self.lengths)) if self.lengths else "",
                 "fall_rate": self.falls / max(len(self.lengths), 1),
+                "drift_rate": self.drifts / max(len(self.lengths), 1),
                 "getup_rate": self.got_up / self.fallen_starts if self.fallen_starts else ""}
 
 

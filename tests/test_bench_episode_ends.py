@@ -1,0 +1,38 @@
+"""bench/episode_ends.py: how a configuration's episodes end, per clip and cause."""
+import dataclasses
+
+from bench.episode_ends import collect_ends, summarise
+from mhc_core.sim.env import EnvConfig, MHCEnv
+from mhc_core.training.checkpoint import load_policy
+from mhc_core.paths import REPO_ROOT
+
+
+def _end(clip, length, since, terminated, drifted):
+    return {"clip": clip, "length": length, "since_jump": since, "terminated": terminated, "drifted": drifted}
+
+
+def test_summarise_counts_causes_and_terminations_at_a_jump():
+    ends = [_end("a", 50, 2, True, True),    # drifted 2 steps after a jump
+            _end("a", 2, 2, True, False),    # fell 2 steps in, no jump before: not at a jump
+            _end("a", 120, 60, False, False),  # ran to its end
+            _end("b", 30, 30, True, True)]
+    s = summarise(ends, jump_steps=5)
+    assert s["a"] == {"episodes": 3, "drift": 1, "fall": 1, "ran_to_end": 1, "median_length": 50.0,
+                      "median_since_jump": 2.0, "terminated_at_jump": 1}
+    assert (s["all"]["episodes"], s["all"]["drift"], s["b"]["terminated_at_jump"]) == (4, 2, 0)
+    assert list(s)[0] == "all"
+
+
+def test_collect_ends_reports_clips_of_the_library(lib):
+    model, _, _ = load_policy(REPO_ROOT / "checkpoints" / "mhc_policy.pt")
+    cfg = EnvConfig(n_envs=8, bank_size=8, nthread=1, fallen_init_prob=0.0,
+                    clips=("Atk_SlashLeft", "Fall_Right"),
+                    episode=dataclasses.replace(EnvConfig().episode, length=40, mask_presets=("full",), joint_mask_prob=0.0,
+                                                mplus_prob=0.0))
+    env = MHCEnv(cfg)
+    ends = collect_ends(env, model, steps=45)
+    env.close()
+    assert len(ends) >= 8  # every episode is at most 40 steps
+    assert {e["clip"] for e in ends} <= {"RL_Avatar_Atk_SlashLeft_Motion", "RL_Avatar_Fall_Right_Motion"}
+    assert all(0 <= e["since_jump"] <= e["length"] <= 40 for e in ends)
+    assert all(e["terminated"] or e["length"] == 40 for e in ends)
