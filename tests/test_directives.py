@@ -141,3 +141,17 @@ def test_clip_weight_scale_multiplies_the_named_clips_weights(lib, tmp_path):
     bad.write_text("env:\n  n_envs: 4\n  clip_weight_scale: {RunForward: fast}\n")
     with pytest.raises(config_io.ConfigError, match=r"bad.yaml.*env.clip_weight_scale.*expected a number"):
         config_io.load(TrainConfig, bad)
+
+
+def test_segments_start_anywhere_leaving_min_frames_when_asked():
+    from mhc_core.directives.episodes import segment_span
+
+    rng = np.random.default_rng(0)
+    fit = [segment_span(rng, 100, 150) for _ in range(50)]
+    assert set(fit) == {(0, 100)}  # the clip is no longer than the segment: all of it
+    spans = [segment_span(rng, 100, 150, any_start_min_frames=30) for _ in range(400)]
+    starts = {a for a, _ in spans}
+    assert min(starts) == 0 and max(starts) == 70 and all(b == 100 for _, b in spans)
+    spans = [segment_span(rng, 100, 20, any_start_min_frames=30) for _ in range(400)]
+    assert max(a for a, _ in spans) == 70 and all(b - a == 20 for a, b in spans)
+    assert {segment_span(rng, 10, 150, any_start_min_frames=30) for _ in range(20)} == {(0, 10)}

@@ -501,3 +501,31 @@ def test_bank_entries_record_their_segments_and_resets_take_them(lib):
         assert all(label in lib.names for label in labels)
     assert all(seg in env.bank.segments for seg in env.segments)
     env.close()
+
+
+def test_one_segment_episodes_end_with_their_clip(lib):
+    """Under one_segment an episode is one clip's segment: truncated where the clip ends, which the
+    bank's table holds past its end; any_start_min_frames lets it start at any frame."""
+    episode = dataclasses.replace(SMALL.episode, length=120, one_segment=True, any_start_min_frames=10,
+                                  mplus_prob=0.0, mask_presets=("full",), joint_mask_prob=0.0)
+    cfg = dataclasses.replace(SMALL, n_envs=4, bank_size=8, clips=("Atk_SlashLeft",), episode=episode,
+                              terminate_on_fall=False, terminate_on_drift=False)
+    env = MHCEnv(cfg)
+    bank = env.bank
+    frames = env.lib.clips[0].n_frames
+    assert all(len(seg) == 1 for seg in bank.segments)
+    assert all(10 <= n <= frames for n in bank.lengths) and len(set(bank.lengths.tolist())) > 1
+    for slot, n in enumerate(bank.lengths):
+        assert np.array_equal(bank.table[slot, n:], np.repeat(bank.table[slot, n - 1:n], 120 - n, 0))
+    env.reset()
+    lengths = env.length.copy()
+    assert set(lengths.tolist()) <= set(bank.lengths.tolist())
+    ends = {}
+    for _ in range(frames):
+        out = env.step(np.zeros((4, 31), np.float32))
+        for k, i in enumerate(np.flatnonzero(out.done)):
+            ends.setdefault(i, (bool(out.truncated[i]), int(out.info["episode_length"][k]), out.info["episode_clip"][k]))
+    assert sorted(ends) == [0, 1, 2, 3]
+    for i, (truncated, length, clip) in ends.items():
+        assert truncated and length == lengths[i] and clip == env.lib.names[0]
+    env.close()

@@ -21,6 +21,14 @@ from mhc_core.motion.library import MotionLibrary, UnknownClipError, combined_fr
 class EpisodeConfig:
     length: int = 300  # L, control steps
     segment_frames: tuple[int, int] = (120, 240)
+    # 0: a segment shorter than its clip starts where it fits (a clip no longer than the segment,
+    # at its first frame). k > 0: at any frame leaving at least k frames (DeepMimic's reference
+    # state initialisation): a fall clip's way back up is trained without first following its fall.
+    any_start_min_frames: int = 0
+    # An episode is its first segment alone, ending (truncated, so bootstrapped) where the segment
+    # does, at most `length` steps: no jump between clips, which a full-directive teacher cannot
+    # follow (it has no catch-up to learn; step 24b lost 15% of its episodes at the jumps).
+    one_segment: bool = False
     mplus_prob: float = 0.5  # chance that a segment is an upper/lower recombination (M+)
     random_yaw: bool = True
     mask_presets: tuple[str, ...] = TRAINING_PRESETS
@@ -43,15 +51,22 @@ class ClipDirectives:
         a = int(rng.choice(len(lib.clips), p=self.weights))
         if rng.random() < cfg.mplus_prob:
             b = int(rng.choice(len(lib.clips), p=self.weights))
-            total = combined_frames(lib.clips[a].n_frames, lib.clips[b].n_frames)
-            n = min(n_frames, total)
-            start = int(rng.integers(0, total - n + 1))
-            return from_features(lib.combine_features(lib.names[a], lib.names[b], start, start + n),
+            start, stop = segment_span(rng, combined_frames(lib.clips[a].n_frames, lib.clips[b].n_frames), n_frames,
+                                       cfg.any_start_min_frames)
+            return from_features(lib.combine_features(lib.names[a], lib.names[b], start, stop),
                                  label=f"{lib.names[a]}+{lib.names[b]}")
         full = self.full[a]
-        n = min(n_frames, full.length)
-        start = int(rng.integers(0, full.length - n + 1))
-        return full.slice(start, start + n)
+        return full.slice(*segment_span(rng, full.length, n_frames, cfg.any_start_min_frames))
+
+
+def segment_span(rng: np.random.Generator, total: int, n_frames: int, any_start_min_frames: int = 0) -> tuple[int, int]:
+    """[start, stop) of an n_frames segment of a `total`-frame clip (EpisodeConfig.any_start_min_frames)."""
+    if any_start_min_frames > 0:
+        start = int(rng.integers(0, total - min(any_start_min_frames, total) + 1))
+        return start, min(total, start + n_frames)
+    n = min(n_frames, total)
+    start = int(rng.integers(0, total - n + 1))
+    return start, start + n
 
 
 def scaled_weights(lib: MotionLibrary, scale: dict[str, float] | None) -> np.ndarray:
@@ -130,18 +145,23 @@ class DirectiveBank:
         self.items: list[Directive] = [None] * size  # type: ignore[list-item]
         # Each entry's segments as (clip label, first step): which clip an episode was on when it ended
         self.segments: list[tuple[tuple[str, int], ...]] = [()] * size
+        self.lengths = np.full(size, cfg.length)  # each entry's steps (shorter under one_segment)
         for slot, seed in enumerate(self.seeds):
             self._fill(slot, seed)
 
     def _make(self, seed: int) -> tuple[Directive, tuple[tuple[str, int], ...]]:
         segments = sample_segments(self.source, np.random.default_rng(seed), self.cfg)
+        if self.cfg.one_segment:
+            segments = segments[:1]
         starts = np.cumsum([0] + [s.length for s in segments[:-1]])
         return concatenate(segments).slice(0, self.cfg.length), tuple(
             (s.label, int(t)) for s, t in zip(segments, starts))
 
     def _fill(self, slot: int, seed: int) -> None:
         d, self.segments[slot] = self._make(seed)
-        self.table[slot] = d.values
+        n = self.lengths[slot] = d.length
+        self.table[slot, :n] = d.values
+        self.table[slot, n:] = d.values[-1]  # a shorter entry holds its last step, as an episode's end does
         object.__setattr__(d, "values", self.table[slot])  # its table row: one copy of the bank in memory
         self.seeds[slot], self.items[slot] = seed, d
 
@@ -194,7 +214,8 @@ class DirectiveBank:
             values = place_values(np.empty_like(d.values) if out is None else out, source, place, mask)
             slot = -1
         return EpisodeStart(values, mask, label, transform_qpos(d.qpos[:1], yaw, pivot, np.zeros(2))[0],
-                            transform_qvel(d.qvel[:1], yaw)[0], slot, place, self.segments[entry])
+                            transform_qvel(d.qvel[:1], yaw)[0], slot, place, self.segments[entry],
+                            int(self.lengths[entry]))
 
 
 @dataclass(frozen=True)
@@ -208,3 +229,4 @@ class EpisodeStart:
     slot: int = -1  # the bank entry whose rows place_rows places (lazily), else -1
     placement: np.ndarray | None = None  # (cos, sin, pivot x, pivot y) float32, with slot
     segments: tuple[tuple[str, int], ...] = ()  # its clips as (label, first step)
+    length: int | None = None  # its steps (None: the configured episode length)

@@ -237,11 +237,12 @@ class MHCEnv:
         self.bank.refresh(int(self.rng.binomial(len(ids), self.cfg.bank_refresh)), self._release_slot)
         for k, i in enumerate(ids):
             start = self.bank.draw(self.rng, self.cfg.episode, out=self.values[i, :self.max_len], lazy=True)
+            steps = start.length or self.max_len
             if start.values is None:
                 self._slot[i], self._placement[i], self._written[i] = start.slot, start.placement, 0
-                self._directive_set(i, self.max_len, start.mask, start.label)
+                self._directive_set(i, steps, start.mask, start.label)
             else:
-                self._directive_written(i, self.max_len, start.mask, start.label)
+                self._directive_written(i, steps, start.mask, start.label)
             qpos[k], qvel[k] = start.qpos0, start.qvel0
             self.segments[i] = start.segments
             self.grace[i] = 0
