@@ -1,9 +1,12 @@
 """How a training configuration's episodes end under a checkpoint, per clip. One JSON line. Not a test.
 
     python bench/episode_ends.py --config configs/stage1_clip_teacher_kl.yaml --checkpoint CK [--steps 200]
+        [--actions sampled|mean|zero] [--clips Fall_Right,...] [--n-envs 64]
 
 The configuration's environment (auto-reset, early termination, its episode distribution) with the
-checkpoint acting as in a training rollout (sampled actions). Per clip that an episode was on when
+checkpoint acting as in a training rollout (`sampled` actions at the configuration's std), or its
+mean action, or a zero action (PD targets at the directive's own angles under the residual mapping:
+what a policy adds to plain PD tracking), optionally on some clips alone. Per clip that an episode was on when
 it ended (its segment's label): episodes, how many the drift rule and the fall rule ended (a
 blow-up counts as a fall) and how many ran to their end, the median episode length and steps since
 the segment began, and the terminations within `--jump-steps` of a jump between clips (the
@@ -61,6 +64,26 @@ def summarise(ends: list[dict], jump_steps: int = 5) -> dict:
     return out
 
 
+class MeanActions:
+    """A policy's mean action, without exploration noise (as the executor acts)."""
+
+    def __init__(self, model):
+        self.model = model
+
+    def act(self, obs: torch.Tensor):
+        return self.model.act_mean(obs), None
+
+
+class ZeroActions:
+    """A stand-in policy whose action is always zero (the PD targets are the directive's angles)."""
+
+    def __init__(self, n_actions: int):
+        self.n_actions = n_actions
+
+    def act(self, obs: torch.Tensor):
+        return torch.zeros(obs.shape[0], self.n_actions), None
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--config", required=True, help="a training configuration (YAML)")
@@ -68,16 +91,25 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=200)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--jump-steps", type=int, default=5)
+    ap.add_argument("--actions", choices=("sampled", "mean", "zero"), default="sampled")
+    ap.add_argument("--clips", default=None, help="comma-separated clip names (default: the configuration's)")
+    ap.add_argument("--n-envs", type=int, default=None)
     args = ap.parse_args()
     cfg = config_io.load(TrainConfig, args.config)
+    env_cfg = dataclasses.replace(cfg.env, seed=args.seed)
+    if args.clips:
+        env_cfg = dataclasses.replace(env_cfg, clips=tuple(args.clips.split(",")))
+    if args.n_envs:
+        env_cfg = dataclasses.replace(env_cfg, n_envs=args.n_envs, bank_size=max(args.n_envs, 1))
     model, _, _ = load_policy(args.checkpoint)
     model.log_std.fill_(cfg.network.log_std)  # the configuration's exploration, as its training rolls out
-    env = MHCEnv(dataclasses.replace(cfg.env, seed=args.seed))
+    model = {"sampled": model, "mean": MeanActions(model), "zero": ZeroActions(model.n_actions)}[args.actions]
+    env = MHCEnv(env_cfg)
     try:
         ends = collect_ends(env, model, args.steps, args.seed)
     finally:
         env.close()
-    print(json.dumps({"config": args.config, "checkpoint": args.checkpoint, "steps": args.steps,
+    print(json.dumps({"config": args.config, "checkpoint": args.checkpoint, "actions": args.actions, "steps": args.steps,
                       "n_envs": env.n, "clips": summarise(ends, args.jump_steps)}))
 
 

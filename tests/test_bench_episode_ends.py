@@ -36,3 +36,15 @@ def test_collect_ends_reports_clips_of_the_library(lib):
     assert {e["clip"] for e in ends} <= {"RL_Avatar_Atk_SlashLeft_Motion", "RL_Avatar_Fall_Right_Motion"}
     assert all(0 <= e["since_jump"] <= e["length"] <= 40 for e in ends)
     assert all(e["terminated"] or e["length"] == 40 for e in ends)
+
+
+def test_the_zero_and_mean_stand_ins_act_as_named():
+    import torch
+
+    from bench.episode_ends import MeanActions, ZeroActions
+
+    model, _, _ = load_policy(REPO_ROOT / "checkpoints" / "mhc_policy.pt")
+    obs = torch.randn(3, model.obs_size)
+    assert torch.equal(ZeroActions(31).act(obs)[0], torch.zeros(3, 31))
+    with torch.no_grad():
+        assert torch.equal(MeanActions(model).act(obs)[0], model.act_mean(obs))
