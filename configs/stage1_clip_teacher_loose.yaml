@@ -1,9 +1,12 @@
 # Curriculum step 27, session 17: step 26 (configs/stage1_clip_teacher_rsi.yaml: one clip per
 # episode from any frame, std exp(-2.0)) from the same start for the same 40 minutes, with the drift
 # rule at a mean body error of 1.0 m instead of 0.5. Under 26's snapshot 750 the fall clips still
-# drifted 14-26 steps in (bench/episode_ends.py), and on Fall_Right the policy's mean action did
-# no better than a zero action (PD targets at the clip's angles: drifted at a median 21 steps against
-# 24; 64 humanoids, 150 steps, scratch): the episodes end before the falls can teach anything.
+# drifted 14-26 steps in, and acting by its mean it did no better on them than a zero action (PD
+# targets at the clip's angles): median 26, 30, 20 steps on Fall_Right, Fall_Left, Fall_Backward
+# against 25, 26, 21 (`python bench/episode_ends.py --config configs/stage1_clip_teacher_rsi.yaml
+# --checkpoint runs/stage1_clip_teacher_rsi/snapshots/policy_000750.pt --actions mean|zero --clips
+# Fall_Right,Fall_Left,Fall_Backward,Taunt_Roar --n-envs 64 --steps 150`): the episodes end before
+# the falls can teach anything.
 env:
   n_envs: 128
   nthread: 2

@@ -3,7 +3,7 @@
 # minutes, and episodes as DeepMimic's: each one clip from any frame leaving at least 30
 # (episode.any_start_min_frames), ending where the clip does (episode.one_segment, truncated, so
 # bootstrapped). Under 24b's episodes a clip's later frames were reached only through its earlier
-# ones: a fall clip's segment started in its first ~60 frames and drifted 10-30 steps in (session
+# ones: a fall clip's segment started in its first ~60 frames and drifted 10-41 steps in (session
 # 17, bench/episode_ends.py), so its way back up was hardly trained; and 15% of the episodes ended
 # at a jump between clips, which a full-directive teacher has no reason to learn to follow.
 env:

@@ -3,11 +3,11 @@
 # mapping (0.5 rad per unit action) the fixed std exp(-2.9) = 0.055 is 0.027 rad per joint, a sixth
 # of ASE's at the same std (its absolute mapping scales ~pi per unit); and PPO's KL bound allows a
 # mean change proportional to the std. exp(-2.0) = 0.135 is 0.068 rad. Evaluation uses the mean.
-# Why 24b's episodes ended at ~55 steps (session 17, scratch measurement with its snapshot 600 over
-# 200 steps of 128 humanoids): all 370 terminations were the 0.5 m drift rule (none the fall rule),
-# 287 of them before the episode's first jump between clips; the fall clips drifted first (median
-# 10-30 steps: the policy stays up while the clip falls), then the taunts (32-40), the slashes
-# near their end (40-62).
+# Why 24b's episodes ended at ~55 steps (session 17, `python bench/episode_ends.py --config
+# configs/stage1_clip_teacher_kl.yaml --checkpoint runs/stage1_clip_teacher_kl/snapshots/policy_000600.pt`:
+# 128 humanoids, 200 steps): 408 of 431 by the 0.5 m drift rule, none by the fall rule, 61 within 5
+# steps of a jump between clips; the fall clips drifted first (median 10-41 steps: the policy stays
+# up while the clip falls), then the taunts (31-49), the slashes near their ends (42-68).
 env:
   n_envs: 128
   nthread: 2
