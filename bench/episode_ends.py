@@ -5,8 +5,8 @@
 
 The configuration's environment (auto-reset, early termination, its episode distribution) with the
 checkpoint acting as in a training rollout (`sampled` actions at the configuration's std), or its
-mean action, or a zero action (PD targets at the directive's own angles under the residual mapping:
-what a policy adds to plain PD tracking), optionally on some clips alone. Per clip that an episode was on when
+mean action, or a zero action (the evaluation's `pd` baseline: PD targets at the directive's own
+angles under the residual mapping: what a policy adds to plain PD tracking), optionally on some clips alone. Per clip that an episode was on when
 it ended (its segment's label): episodes, how many the drift rule and the fall rule ended (a
 blow-up counts as a fall) and how many ran to their end, the median episode length and steps since
 the segment began, and the terminations within `--jump-steps` of a jump between clips (the
@@ -23,18 +23,21 @@ import numpy as np
 import torch
 
 from mhc_core import config as config_io
+from mhc_core.evaluation.baselines import baseline
 from mhc_core.sim.env import MHCEnv
 from mhc_core.training.checkpoint import load_policy
 from mhc_core.training.config import TrainConfig
 
 
-def collect_ends(env: MHCEnv, model, steps: int, seed: int = 0) -> list[dict]:
-    """Every episode that ended in `steps` steps of `env` under `model`'s sampled actions."""
+def collect_ends(env: MHCEnv, model, steps: int, seed: int = 0, sample: bool = True) -> list[dict]:
+    """Every episode that ended in `steps` steps of `env` under `model`'s sampled actions, or its
+    mean actions (`sample` False: any stand-in with act_mean, such as the PD baseline's ZeroPolicy)."""
     torch.manual_seed(seed)
     obs, ends = env.reset(), []
     for _ in range(steps):
         with torch.no_grad():
-            action, _ = model.act(torch.from_numpy(obs))
+            x = torch.from_numpy(obs)
+            action = model.act(x)[0] if sample else model.act_mean(x)
         out = env.step(action.numpy())
         obs, info = out.obs, out.info
         for k in range(len(info.get("episode_length", ()))):
@@ -64,26 +67,6 @@ def summarise(ends: list[dict], jump_steps: int = 5) -> dict:
     return out
 
 
-class MeanActions:
-    """A policy's mean action, without exploration noise (as the executor acts)."""
-
-    def __init__(self, model):
-        self.model = model
-
-    def act(self, obs: torch.Tensor):
-        return self.model.act_mean(obs), None
-
-
-class ZeroActions:
-    """A stand-in policy whose action is always zero (the PD targets are the directive's angles)."""
-
-    def __init__(self, n_actions: int):
-        self.n_actions = n_actions
-
-    def act(self, obs: torch.Tensor):
-        return torch.zeros(obs.shape[0], self.n_actions), None
-
-
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--config", required=True, help="a training configuration (YAML)")
@@ -103,10 +86,11 @@ def main() -> None:
         env_cfg = dataclasses.replace(env_cfg, n_envs=args.n_envs, bank_size=max(args.n_envs, 1))
     model, _, _ = load_policy(args.checkpoint)
     model.log_std.fill_(cfg.network.log_std)  # the configuration's exploration, as its training rolls out
-    model = {"sampled": model, "mean": MeanActions(model), "zero": ZeroActions(model.n_actions)}[args.actions]
+    if args.actions == "zero":
+        model, env_cfg = baseline("pd", env_cfg)
     env = MHCEnv(env_cfg)
     try:
-        ends = collect_ends(env, model, args.steps, args.seed)
+        ends = collect_ends(env, model, args.steps, args.seed, sample=args.actions == "sampled")
     finally:
         env.close()
     print(json.dumps({"config": args.config, "checkpoint": args.checkpoint, "actions": args.actions, "steps": args.steps,

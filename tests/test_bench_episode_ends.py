@@ -38,13 +38,23 @@ def test_collect_ends_reports_clips_of_the_library(lib):
     assert all(e["terminated"] or e["length"] == 40 for e in ends)
 
 
-def test_the_zero_and_mean_stand_ins_act_as_named():
-    import torch
-
-    from bench.episode_ends import MeanActions, ZeroActions
+def test_mean_actions_do_not_depend_on_the_seed_and_sampled_ones_do(lib):
+    """`sample=False` acts by act_mean (the checkpoint's mean, or the PD baseline's zeros)."""
+    from mhc_core.evaluation.baselines import ZeroPolicy
 
     model, _, _ = load_policy(REPO_ROOT / "checkpoints" / "mhc_policy.pt")
-    obs = torch.randn(3, model.obs_size)
-    assert torch.equal(ZeroActions(31).act(obs)[0], torch.zeros(3, 31))
-    with torch.no_grad():
-        assert torch.equal(MeanActions(model).act(obs)[0], model.act_mean(obs))
+    model.log_std.fill_(-1.0)
+    cfg = EnvConfig(n_envs=4, bank_size=4, nthread=1, fallen_init_prob=0.0, clips=("Fall_Right",),
+                    episode=dataclasses.replace(EnvConfig().episode, length=30, mask_presets=("full",),
+                                                joint_mask_prob=0.0, mplus_prob=0.0))
+
+    def ends(policy, seed, sample):
+        env = MHCEnv(cfg)
+        out = collect_ends(env, policy, steps=40, seed=seed, sample=sample)
+        env.close()
+        return out
+
+    assert ends(model, 0, False) == ends(model, 1, False)
+    assert ends(model, 0, True) != ends(model, 1, True)
+    zero = ends(ZeroPolicy(), 0, False)
+    assert zero and zero == ends(ZeroPolicy(), 1, False)

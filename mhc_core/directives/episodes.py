@@ -94,7 +94,8 @@ def place(d: Directive, yaw: float, start_xy) -> Directive:
 
 
 def sample_segments(source: ClipDirectives, rng: np.random.Generator, cfg: EpisodeConfig) -> list[Directive]:
-    """Segments covering L steps, each rotated at random and placed where the previous one ended."""
+    """Segments covering L steps (the first alone under one_segment), each rotated at random and
+    placed where the previous one ended."""
     segments, total, end_xy = [], 0, np.zeros(2)
     lo, hi = cfg.segment_frames
     while total < cfg.length:
@@ -105,6 +106,8 @@ def sample_segments(source: ClipDirectives, rng: np.random.Generator, cfg: Episo
         segments.append(seg)
         total += seg.length
         end_xy = seg.values[-1, LAYOUT.slices["root_xy"]]
+        if cfg.one_segment:  # the episode ends with its first segment: draw no more
+            break
     return segments
 
 
@@ -151,8 +154,6 @@ class DirectiveBank:
 
     def _make(self, seed: int) -> tuple[Directive, tuple[tuple[str, int], ...]]:
         segments = sample_segments(self.source, np.random.default_rng(seed), self.cfg)
-        if self.cfg.one_segment:
-            segments = segments[:1]
         starts = np.cumsum([0] + [s.length for s in segments[:-1]])
         return concatenate(segments).slice(0, self.cfg.length), tuple(
             (s.label, int(t)) for s, t in zip(segments, starts))
