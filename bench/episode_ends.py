@@ -20,26 +20,20 @@ import json
 from collections import defaultdict
 
 import numpy as np
-import torch
 
 from mhc_core import config as config_io
 from mhc_core.evaluation.baselines import baseline
+from mhc_core.evaluation.rollout import policy_steps
 from mhc_core.sim.env import MHCEnv
 from mhc_core.training.checkpoint import load_policy
 from mhc_core.training.config import TrainConfig
 
 
 def collect_ends(env: MHCEnv, model, steps: int, seed: int = 0, sample: bool = True) -> list[dict]:
-    """Every episode that ended in `steps` steps of `env` under `model`'s sampled actions, or its
-    mean actions (`sample` False: any stand-in with act_mean, such as the PD baseline's ZeroPolicy)."""
-    torch.manual_seed(seed)
-    obs, ends = env.reset(), []
-    for _ in range(steps):
-        with torch.no_grad():
-            x = torch.from_numpy(obs)
-            action = model.act(x)[0] if sample else model.act_mean(x)
-        out = env.step(action.numpy())
-        obs, info = out.obs, out.info
+    """Every episode that ended in `steps` steps of `env` (policy_steps' arguments)."""
+    ends = []
+    for out in policy_steps(env, model, steps, seed, sample):
+        info = out.info
         for k in range(len(info.get("episode_length", ()))):
             ends.append({"clip": info["episode_clip"][k], "length": int(info["episode_length"][k]),
                          "since_jump": int(info["episode_since_jump"][k]),

@@ -58,3 +58,21 @@ def test_mean_actions_do_not_depend_on_the_seed_and_sampled_ones_do(lib):
     assert ends(model, 0, True) != ends(model, 1, True)
     zero = ends(ZeroPolicy(), 0, False)
     assert zero and zero == ends(ZeroPolicy(), 1, False)
+
+
+def test_reward_gates_count_a_term_only_where_the_cascade_reaches_it(lib):
+    """bench/reward_gates.py: shares in [0, 1], never rising along the cascade under a full directive
+    (every term is given, so each counts only where the one before does), and means where given."""
+    from bench.reward_gates import TERMS, gate_rates
+
+    model, _, _ = load_policy(REPO_ROOT / "checkpoints" / "mhc_policy.pt")
+    cfg = EnvConfig(n_envs=4, bank_size=4, nthread=1, fallen_init_prob=0.0, clips=("Atk_SlashLeft",),
+                    episode=dataclasses.replace(EnvConfig().episode, length=30, mask_presets=("full",),
+                                                joint_mask_prob=0.0, mplus_prob=0.0))
+    env = MHCEnv(cfg)
+    rates = gate_rates(env, model, steps=20)
+    env.close()
+    counts = [rates[t]["counts"] for t in TERMS]
+    assert list(rates) == list(TERMS) and all(0.0 <= c <= 1.0 for c in counts)
+    assert all(a >= b for a, b in zip(counts, counts[1:])) and counts[0] > 0.0
+    assert all(0.0 < rates[t]["mean"] <= 1.0 for t in TERMS)

@@ -160,6 +160,24 @@ def test_the_facing_terms_scale_is_configuration(env, lib):
     assert soft["facing"][0] == pytest.approx(default["facing"][0] ** 0.25)
 
 
+def test_ungated_reward_counts_every_given_term_past_a_failed_one(env, lib):
+    """rewards.gated False: with the facing term failing its threshold (root turned ~1 rad), the
+    cascade pays the height and facing terms alone, the ungated reward the mean of every given term."""
+    env.reset()
+    d = from_features(lib.features[lib.index("Idle_Ready")])
+    env.set_directive(0, d)
+    q = d.qpos[:1].copy()
+    q[0, 3:7] = [np.cos(0.5), 0.0, 0.0, np.sin(0.5)]  # turned 1 rad about z: only the facing is off
+    env.place(np.array([0]), q, d.qvel[:1])
+    gated, terms = tracking_reward(env.state, env.reference(0), env.mask)
+    ungated, same = tracking_reward(env.state, env.reference(0), env.mask, gated=False)
+    values = np.array([terms[t][0] for t, *_ in CASCADE])
+    assert values[1] < 0.85 and np.isfinite(values).all()
+    assert gated[0] == pytest.approx(values[:2].sum() / len(values))
+    assert ungated[0] == pytest.approx(values.mean()) and ungated[0] > gated[0]
+    assert all(np.array_equal(terms[t], same[t], equal_nan=True) for t in terms)
+
+
 def _lying_on_the_back(standing: np.ndarray) -> np.ndarray:
     """A standing pose's body positions turned 90 degrees about x, laid at 0.1 m."""
     p = standing - standing[0]

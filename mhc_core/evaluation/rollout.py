@@ -24,6 +24,21 @@ def policy_actions(model, obs: np.ndarray) -> np.ndarray:
         return model.act_mean(torch.from_numpy(obs)).numpy()
 
 
+def policy_steps(env: MHCEnv, model, steps: int, seed: int = 0, sample: bool = True):
+    """`steps` StepOutputs of an auto-resetting `env` (a training configuration's episodes) from a
+    reset under `model`'s sampled actions, or its mean actions (`sample` False: any stand-in with
+    act_mean, such as the PD baseline's ZeroPolicy)."""
+    torch.manual_seed(seed)
+    obs = env.reset()
+    for _ in range(steps):
+        with torch.no_grad():
+            x = torch.from_numpy(obs)
+            action = model.act(x)[0] if sample else model.act_mean(x)
+        out = env.step(action.numpy())
+        obs = out.obs
+        yield out
+
+
 def run_directives(env: MHCEnv, model, directives: list[Directive], steps: int,
                    init: list[tuple[np.ndarray, np.ndarray]] | None = None, *,
                    on_step: Callable[[int], None] | None = None) -> Recording:

@@ -343,7 +343,7 @@ class MHCEnv:
         fallen = self.is_fallen(s)
         ref_low = directive_lies_down(ref_next, self.mask)
         if self.cfg.compute_rewards:
-            track, terms = tracking_reward(s, ref_next, self.mask, self._reward_k)
+            track, terms = tracking_reward(s, ref_next, self.mask, self._reward_k, self.cfg.rewards.gated)
             if not self.cfg.rewards.track_when_down:
                 track = np.where(fallen & ~ref_low, 0.0, track)
             energy = energy_cost(actions, self.prev_actions, s.actuator_force, self.cfg.rewards)

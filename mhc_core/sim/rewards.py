@@ -59,6 +59,13 @@ class RewardConfig:
     # below kneeling on the fall clips' way up (upright() 0.45-0.7: 0.13-0.21); standing scores
     # 0.3 + 0.5 x track.
     track_when_down: bool = True
+    # True: the paper's prioritised cascade (a term counts only when every earlier given term passes).
+    # False: every given term counts, as in DeepMimic and MaskedMimic's full-directive teacher. Under
+    # a full clip directive the cascade almost never reached the pose terms: rolling out curriculum
+    # step 27's snapshot 750 on its clips, the root terms passed on 4% of steps on the slashes, 14% on
+    # the falls and 16% on the taunts (`python bench/reward_gates.py --config
+    # configs/stage1_clip_teacher_loose.yaml --checkpoint CK`), so sword, hands and limbs went unpaid.
+    gated: bool = True
 
 
 # upright(): half from the head's height over the pelvis, half from the head's height, each a ramp
@@ -105,15 +112,23 @@ def term_scales(cfg: RewardConfig) -> np.ndarray:
     return k
 
 
-def tracking_reward(s: BodyState, ref: np.ndarray, mask: np.ndarray,
-                    k: np.ndarray = _K) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-    err, given = _error_arrays(s, ref, mask)
-    r = np.exp(-k * err)
-    # A term counts when every earlier given term passes its threshold (masked terms pass).
+def cascade_passing(r: np.ndarray, given: np.ndarray) -> np.ndarray:
+    """(N, terms) whether each term counts under the cascade: every earlier given term passes its
+    threshold (masked terms pass)."""
     ok = ~given | (r >= _THRESHOLD)
     passing = np.ones_like(ok)
     np.logical_and.accumulate(ok[:, :-1], axis=1, out=passing[:, 1:])
-    total = np.where(given & passing, r, 0.0).sum(1)
+    return passing
+
+
+def tracking_reward(s: BodyState, ref: np.ndarray, mask: np.ndarray, k: np.ndarray = _K,
+                    gated: bool = True) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """(N,) tracking reward in [0, 1] and each term's value (NaN where not given). `gated`: the
+    cascade (RewardConfig.gated); else every given term counts."""
+    err, given = _error_arrays(s, ref, mask)
+    r = np.exp(-k * err)
+    counts = given & cascade_passing(r, given) if gated else given
+    total = np.where(counts, r, 0.0).sum(1)
     terms = np.where(given, r, np.nan)
     return total / np.maximum(given.sum(1), 1), {term: terms[:, j] for j, term in enumerate(_TERMS)}
 
