@@ -4,6 +4,9 @@
 range midpoint, scale 0.7 range). `residual` (default) adds `residual_scale * a` to the
 directive's hinge angles for the DoFs the directive gives, and falls back to ASE's mapping for
 the others: measured on a one-clip pilot, residual targets reached 66 mm vs 99 mm in equal time.
+`velocity_target` (residual only) makes each given DoF's PD damp toward the directive's joint
+velocity instead of zero: the position actuator's force kp (q* - q) - kv qdot becomes
+kp (q* - q) + kv (qdot* - qdot) when q* is shifted by kv / kp * qdot* (0.1 s for every joint here).
 """
 from __future__ import annotations
 
@@ -21,10 +24,26 @@ from mhc_core.skeleton import JOINT_BODIES
 class ActionConfig:
     mode: str = "residual"  # or "absolute"
     residual_scale: float = 0.5  # radians per unit action
+    # Damping toward zero velocity drags a fast swing behind its clip, beyond what the residual's
+    # 0.5 rad can lead: with the root held on the clip and zero actions, Atk_SlashLeft's sword tip was
+    # over 1 m off in 6 of 45 frames (the clip check fails above 10%) and its bodies 84 mm off on
+    # average; damping toward the clip's velocity, 0 frames and 30 mm (the three slashes 62-84 mm ->
+    # 27-30, Fall_Left 68 -> 48: `python bench/held_root.py [--velocity-target]`).
+    velocity_target: bool = False
 
     def __post_init__(self):
         if self.mode not in ("residual", "absolute"):
             raise ValueError(f"actions.mode must be 'residual' or 'absolute', got '{self.mode}'")
+        if self.velocity_target and self.mode != "residual":
+            raise ValueError("actions.velocity_target needs actions.mode 'residual' (the directive's angles as PD targets)")
+
+
+def directive_dof_velocity(ref_before: np.ndarray, ref_after: np.ndarray, dt: float) -> np.ndarray:
+    """(N, DoFs) the directive's hinge velocities at the row between two (N, D) rows 2 dt apart: a
+    central difference of the wrapped angles."""
+    dof = LAYOUT.slices["dof"]
+    d = ref_after[:, dof] - ref_before[:, dof]
+    return (d - 2 * np.pi * np.rint(d / (2 * np.pi))) / (2 * dt)
 
 
 class ActionMap:
@@ -43,11 +62,21 @@ class ActionMap:
                 k += 1
         self.offset, self.scale = offset.astype(np.float32), scale.astype(np.float32)
         self.dof = LAYOUT.slices["dof"]
+        # the position actuators' kv / kp, in DoF order: how far ahead of q* a target velocity puts it
+        self.lead = (-model.actuator_biasprm[:, 2] / model.actuator_gainprm[:, 0]).astype(np.float32)
 
-    def targets(self, actions: np.ndarray, ref_next: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    def targets(self, actions: np.ndarray, ref_next: np.ndarray, mask: np.ndarray,
+                dof_velocity: np.ndarray | None = None) -> np.ndarray:
+        """PD targets for `actions` under directive rows ref_next (N, D); `dof_velocity`
+        (directive_dof_velocity at ref_next) is needed under velocity_target."""
         if self.cfg.mode == "absolute":
             return self.offset + self.scale * actions
         given = mask[:, self.dof]
-        base = np.where(given, ref_next[:, self.dof], self.offset)
+        base = ref_next[:, self.dof]
+        if self.cfg.velocity_target:
+            if dof_velocity is None:
+                raise ValueError("actions.velocity_target: targets() needs the directive's dof_velocity")
+            base = base + self.lead * dof_velocity
+        base = np.where(given, base, self.offset)
         scale = np.where(given, self.cfg.residual_scale, self.scale)
         return base + scale * actions

@@ -15,7 +15,7 @@ from mhc_core.directives.directive import Directive, place_rows
 from mhc_core.directives.episodes import ClipDirectives, DirectiveBank, EpisodeConfig
 from mhc_core.directives.layout import LAYOUT, OBS_INDEX
 from mhc_core.motion.library import MotionLibrary, load_library
-from mhc_core.sim.actions import ActionConfig, ActionMap
+from mhc_core.sim.actions import ActionConfig, ActionMap, directive_dof_velocity
 from mhc_core.sim.character import PhysicsConfig, build_model
 from mhc_core.sim.fallen import FallenPool, rising_frames
 from mhc_core.sim.observations import OBS_STEP, PROPRIO_SIZE, directive_window, proprioception
@@ -326,7 +326,9 @@ class MHCEnv:
     def step(self, actions: np.ndarray) -> StepOutput:
         actions = np.clip(np.asarray(actions, np.float32), -1.0, 1.0)
         ref_next = self.reference(1)
-        ctrl = self.action_map.targets(actions, ref_next, self.mask)
+        dof_vel = (directive_dof_velocity(self.reference(0), self.reference(2), self.cfg.physics.control_dt)
+                   if self.cfg.actions.velocity_target else None)
+        ctrl = self.action_map.targets(actions, ref_next, self.mask, dof_vel)
         blown = self.physics.step(ctrl)
         if blown.any():  # detect, reset, report: the state is unusable, the episode ends as a failure
             self.blowups += int(blown.sum())
