@@ -4,7 +4,9 @@
 # (actions.velocity_target). With the root held on the clip and zero actions, damping toward zero
 # velocity leaves the slashes' bodies 62-84 mm off and their sword tips over 1 m off in 3-6 frames;
 # toward the clip's velocities 27-30 mm and none (`python bench/held_root.py [--velocity-target]`).
-# Step 28 (the ungated reward) did not move the clip check in its 40 minutes.
+# Step 28 (the ungated reward) did not move the clip check in its 40 minutes. Piloted with max_wall_s
+# 2400, then resumed (--resume) with 6000 and stopped by hand at 4,714 s (4.69M samples): the clip
+# check had not moved (docs/model_card.md, 'Session 18').
 env:
   n_envs: 128
   nthread: 2
@@ -25,5 +27,5 @@ env:
     one_segment: true
 network: {log_std: -2.0}
 ppo: {steps_per_env: 32, epochs: 5, minibatch: 4096, lr: 0.00005, desired_kl: 0.05, lr_min: 0.000001, lr_max: 0.0003}
-run: {name: stage1_clip_teacher_veltarget, max_wall_s: 2400, save_every: 10, eval_every: 10, eval_clips: 12, eval_steps: 150,
+run: {name: stage1_clip_teacher_veltarget, max_wall_s: 6000, save_every: 10, eval_every: 10, eval_clips: 12, eval_steps: 150,
       snapshot_every: 25, torch_threads: 2, init_from: runs/stage1_clip_teacher_kl/snapshots/policy_000600.pt}
