@@ -65,6 +65,8 @@ class RewardConfig:
     # step 27's snapshot 750 on its clips, the root terms passed on 4% of steps on the slashes, 14% on
     # the falls and 16% on the taunts (`python bench/reward_gates.py --config
     # configs/stage1_clip_teacher_loose.yaml --checkpoint CK`), so sword, hands and limbs went unpaid.
+    # Turned off for that teacher (curriculum step 28), 40 minutes of PPO did not move the Stage-1 clip
+    # check (docs/model_card.md, 'Session 18').
     gated: bool = True
 
 
