@@ -31,10 +31,12 @@ def policy_steps(env: MHCEnv, model, steps: int, seed: int = 0, sample: bool = T
     torch.manual_seed(seed)
     obs = env.reset()
     for _ in range(steps):
-        with torch.no_grad():
-            x = torch.from_numpy(obs)
-            action = model.act(x)[0] if sample else model.act_mean(x)
-        out = env.step(action.numpy())
+        if sample:
+            with torch.no_grad():
+                action = model.act(torch.from_numpy(obs))[0].numpy()
+        else:
+            action = policy_actions(model, obs)
+        out = env.step(action)
         obs = out.obs
         yield out
 

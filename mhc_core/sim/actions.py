@@ -16,6 +16,7 @@ import mujoco
 import numpy as np
 
 from mhc_core.directives.layout import LAYOUT
+from mhc_core.rotations import wrap_angle
 from mhc_core.sim.character import original_joint_limits
 from mhc_core.skeleton import JOINT_BODIES
 
@@ -42,8 +43,7 @@ def directive_dof_velocity(ref_before: np.ndarray, ref_after: np.ndarray, dt: fl
     """(N, DoFs) the directive's hinge velocities at the row between two (N, D) rows 2 dt apart: a
     central difference of the wrapped angles."""
     dof = LAYOUT.slices["dof"]
-    d = ref_after[:, dof] - ref_before[:, dof]
-    return (d - 2 * np.pi * np.rint(d / (2 * np.pi))) / (2 * dt)
+    return wrap_angle(ref_after[:, dof] - ref_before[:, dof]) / (2 * dt)
 
 
 class ActionMap:
