@@ -1,7 +1,7 @@
 """How well plain PD follows a clip with its root held on the clip: a floor under any controller's
 tracking error for these gains and action mapping. One JSON line. Not a test.
 
-    python bench/held_root.py [--velocity-target] [Atk_SlashRight Atk_SlashLeft ...]
+    python bench/held_root.py [--velocity-target [--velocity-cap RAD_PER_S]] [Atk_SlashRight Atk_SlashLeft ...]
 
 Each step the root's pose and velocity are set to the clip's frame, the action is zero (PD targets
 at the clip's next angles under the residual mapping, `--velocity-target`: damping toward the
@@ -27,10 +27,10 @@ CLIPS = ("Atk_SlashRight", "Atk_SlashDown", "Atk_SlashLeft", "Taunt_Roar", "Taun
          "Fall_Left")
 
 
-def held_root_errors(name: str, velocity_target: bool = False) -> dict:
+def held_root_errors(name: str, velocity_target: bool = False, velocity_cap: float | None = None) -> dict:
     env = MHCEnv(EnvConfig(n_envs=1, bank_size=1, nthread=1, auto_reset=False, terminate_on_fall=False,
                            terminate_on_drift=False, fallen_init_prob=0.0,
-                           actions=ActionConfig(velocity_target=velocity_target)))
+                           actions=ActionConfig(velocity_target=velocity_target, velocity_cap=velocity_cap)))
     try:
         d = clip(name)
         env.set_directive(0, d)
@@ -56,9 +56,10 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("clips", nargs="*", default=list(CLIPS))
     ap.add_argument("--velocity-target", action="store_true")
+    ap.add_argument("--velocity-cap", type=float, default=None, help="rad/s (actions.velocity_cap)")
     args = ap.parse_args()
-    print(json.dumps({"velocity_target": args.velocity_target,
-                      "clips": [held_root_errors(c, args.velocity_target) for c in args.clips]}))
+    print(json.dumps({"velocity_target": args.velocity_target, "velocity_cap": args.velocity_cap,
+                      "clips": [held_root_errors(c, args.velocity_target, args.velocity_cap) for c in args.clips]}))
 
 
 if __name__ == "__main__":

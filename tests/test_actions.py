@@ -55,3 +55,15 @@ def test_held_root_pd_follows_a_slash_closer_with_the_velocity_target():
     assert zero["frames"] == lead["frames"] == len(clip("Atk_SlashLeft").qpos) - 1
     assert zero["failed_frames"] >= 3 and lead["failed_frames"] == 0
     assert lead["mean_body_mm"] < 0.6 * zero["mean_body_mm"]
+
+
+def test_the_velocity_cap_clips_the_lead_and_must_be_positive(model):
+    capped = ActionMap(model, ActionConfig(velocity_target=True, velocity_cap=10.0))
+    ref = np.zeros((1, LAYOUT.size), np.float32)
+    vel = np.full((1, DOF.stop - DOF.start), 40.0, np.float32)  # an Euler-branch flip's reading
+    vel[0, 0] = -4.0
+    t = capped.targets(np.zeros((1, model.nu), np.float32), ref, preset("full")[None], vel)[0]
+    assert t[0] == pytest.approx(-0.4) and np.allclose(t[1:], 1.0)
+    for bad in (0.0, -1.0, float("nan")):
+        with pytest.raises(ValueError, match="velocity_cap"):
+            ActionConfig(velocity_target=True, velocity_cap=bad)

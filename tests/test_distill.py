@@ -85,13 +85,43 @@ def test_a_label_teacher_labels_its_episodes_states_that_are_not_down(tmp_path):
 
 
 def test_a_teacher_from_another_world_is_a_clear_error(tmp_path):
-    other = dataclasses.replace(SMOKE.env, actions=dataclasses.replace(SMOKE.env.actions, residual_scale=0.25))
-    assert other.actions != SMOKE.env.actions
+    other = dataclasses.replace(SMOKE.env, physics=dataclasses.replace(SMOKE.env.physics, substeps=2))
     path = _teacher(tmp_path / "other.pt", 1, env_cfg=other)
-    with pytest.raises(CheckpointError, match=r"other.pt: distill.getup_teacher was trained with other env.actions"):
+    with pytest.raises(CheckpointError, match=r"other.pt: distill.getup_teacher was trained with other env.physics"):
         Teachers(DistillConfig(walk_teacher=str(_teacher(tmp_path / "w.pt", 1)), getup_teacher=str(path)), SMOKE.env)
     with pytest.raises(ValueError, match="getup_teacher needs distill.walk_teacher"):
         DistillConfig(getup_teacher=str(path))
+
+
+def test_a_teacher_of_another_action_mapping_labels_the_students_action_for_its_pd_targets(tmp_path):
+    """A clip teacher with actions.velocity_target labels for a student without it: the label is the
+    student's action whose PD targets are the teacher's (clipped to [-1, 1] where none reach them)."""
+    from mhc_core.sim.actions import ActionMap
+    from mhc_core.sim.env import MHCEnv
+
+    lead_env = dataclasses.replace(SMOKE.env, actions=dataclasses.replace(SMOKE.env.actions, velocity_target=True))
+    path = _teacher(tmp_path / "lead.pt", 1, env_cfg=lead_env)
+    teachers = Teachers(DistillConfig(walk_teacher=str(path)), SMOKE.env)
+    env = MHCEnv(dataclasses.replace(SMOKE.env, n_envs=4, nthread=1))
+    try:
+        obs = env.reset()
+        for _ in range(10):  # into the clip, where its joints move
+            obs = env.step(np.zeros((env.n, env.model.nu), np.float32)).obs
+        obs = torch.from_numpy(obs)
+        route = teachers.route(np.zeros(env.n, bool), env.labels)
+        labels = teachers.label(obs, route, env).numpy()
+        raw = np.clip(load_policy(path)[0].act_mean(obs).detach().numpy(), -1, 1)
+        ref_next, dof_vel = env.action_inputs(velocity=True)
+        want = ActionMap(env.model, lead_env.actions).targets(raw, ref_next, env.mask, dof_vel)
+        got = env.action_map.targets(labels, ref_next, env.mask)
+        inside = np.abs(labels) < 1.0
+        assert inside.mean() > 0.9
+        assert np.allclose(got[inside], want[inside], atol=1e-5)
+        assert np.abs(labels - raw).max() > 1e-3  # the lead is not nothing here
+        with pytest.raises(ValueError, match="needs the env"):
+            teachers.label(obs, route)
+    finally:
+        env.close()
 
 
 def test_a_distilling_config_with_the_style_reward_is_refused_at_load(tmp_path):

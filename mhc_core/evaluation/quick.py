@@ -1,4 +1,5 @@
-"""A quick imitation check used during training: clips from their first frame, full directive."""
+"""A quick imitation check used during training: clips from their first frame, full directive, each
+scored over its own length up to `steps` (a short clip no longer cuts the long ones to its length)."""
 from __future__ import annotations
 
 import dataclasses
@@ -20,13 +21,15 @@ class QuickEval:
         probe.close()
         pick = np.linspace(0, len(lib.names) - 1, min(n_clips, len(lib.names))).round().astype(int)
         self.directives = [from_features(lib.features[i], label=lib.names[i]) for i in pick]
-        self.steps = min(steps, min(d.length for d in self.directives) - 1)
+        self.steps = min(steps, max(d.length for d in self.directives) - 1)
+        # past its last row a directive holds that row; a clip is scored only over its own rows
+        self.clip_steps = [min(self.steps, d.length - 1) for d in self.directives]
         self.env = MHCEnv(dataclasses.replace(cfg, n_envs=len(self.directives)), library=lib)
 
     def __call__(self, model) -> dict:
         rec = run_directives(self.env, model, self.directives, self.steps)
         rows = []
-        for i, d in enumerate(self.directives):
-            ref = d.values[: self.steps + 1, LAYOUT.slices["global_pos"]].reshape(-1, 17, 3)
-            rows.append(episode_metrics(rec.body_pos[:, i], ref, 1 / 30))
+        for i, (d, n) in enumerate(zip(self.directives, self.clip_steps)):
+            ref = d.values[: n + 1, LAYOUT.slices["global_pos"]].reshape(-1, 17, 3)
+            rows.append(episode_metrics(rec.body_pos[: n + 1, i], ref, 1 / 30))
         return {"success": float(np.mean([r.success for r in rows])), "mpjpe_mm": float(np.mean([r.mpjpe_mm for r in rows]))}

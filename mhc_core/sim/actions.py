@@ -31,12 +31,18 @@ class ActionConfig:
     # average; damping toward the clip's velocity, 0 frames and 30 mm (the three slashes 62-84 mm ->
     # 27-30, Fall_Left 68 -> 48: `python bench/held_root.py [--velocity-target]`).
     velocity_target: bool = False
+    # |qdot*| cap (rad/s) under velocity_target; None: no cap. Where a 3-hinge joint's clip angles
+    # change Euler branch (x and z jump by about pi, forced by the joint ranges) the central
+    # difference reads 30-47 rad/s and would lead the target 3-4.7 rad past the flip.
+    velocity_cap: float | None = None
 
     def __post_init__(self):
         if self.mode not in ("residual", "absolute"):
             raise ValueError(f"actions.mode must be 'residual' or 'absolute', got '{self.mode}'")
         if self.velocity_target and self.mode != "residual":
             raise ValueError("actions.velocity_target needs actions.mode 'residual' (the directive's angles as PD targets)")
+        if self.velocity_cap is not None and not self.velocity_cap > 0:
+            raise ValueError(f"actions.velocity_cap must be a positive speed in rad/s or null, got {self.velocity_cap}")
 
 
 def directive_dof_velocity(ref_before: np.ndarray, ref_after: np.ndarray, dt: float) -> np.ndarray:
@@ -69,14 +75,27 @@ class ActionMap:
                 dof_velocity: np.ndarray | None = None) -> np.ndarray:
         """PD targets for `actions` under directive rows ref_next (N, D); `dof_velocity`
         (directive_dof_velocity at ref_next) is needed under velocity_target."""
+        base, scale = self._base_and_scale(ref_next, mask, dof_velocity)
+        return base + scale * actions
+
+    def actions_for(self, targets: np.ndarray, ref_next: np.ndarray, mask: np.ndarray,
+                    dof_velocity: np.ndarray | None = None) -> np.ndarray:
+        """The actions in [-1, 1] whose PD targets are `targets` (clipped where none reach them): how a
+        policy of another action mapping's targets read in this one's (distillation across mappings)."""
+        base, scale = self._base_and_scale(ref_next, mask, dof_velocity)
+        return np.clip((targets - base) / scale, -1.0, 1.0).astype(np.float32)
+
+    def _base_and_scale(self, ref_next: np.ndarray, mask: np.ndarray, dof_velocity: np.ndarray | None):
+        """targets = base + scale * actions, each (N, DoFs)."""
         if self.cfg.mode == "absolute":
-            return self.offset + self.scale * actions
+            return np.broadcast_to(self.offset, (len(ref_next), len(self.offset))), self.scale
         given = mask[:, self.dof]
         base = ref_next[:, self.dof]
         if self.cfg.velocity_target:
             if dof_velocity is None:
                 raise ValueError("actions.velocity_target: targets() needs the directive's dof_velocity")
+            if self.cfg.velocity_cap is not None:
+                dof_velocity = np.clip(dof_velocity, -self.cfg.velocity_cap, self.cfg.velocity_cap)
             base = base + self.lead * dof_velocity
         base = np.where(given, base, self.offset)
-        scale = np.where(given, self.cfg.residual_scale, self.scale)
-        return base + scale * actions
+        return base, np.where(given, self.cfg.residual_scale, self.scale)

@@ -311,6 +311,13 @@ class MHCEnv:
         rows up to t + max(window) + 1 are in place)."""
         return self.values[np.arange(self.n), self.t + offset]
 
+    def action_inputs(self, velocity: bool) -> tuple[np.ndarray, np.ndarray | None]:
+        """What an action mapping reads besides the actions and the mask at the coming step: the
+        directive rows it steps toward, and (`velocity`) their hinge velocities, else None."""
+        dof_vel = (directive_dof_velocity(self.reference(0), self.reference(2), self.cfg.physics.control_dt)
+                   if velocity else None)
+        return self.reference(1), dof_vel
+
     def is_fallen(self, s: BodyState) -> np.ndarray:
         return fallen_poses(s.body_pos)
 
@@ -325,9 +332,7 @@ class MHCEnv:
     # -- step ------------------------------------------------------------------------------
     def step(self, actions: np.ndarray) -> StepOutput:
         actions = np.clip(np.asarray(actions, np.float32), -1.0, 1.0)
-        ref_next = self.reference(1)
-        dof_vel = (directive_dof_velocity(self.reference(0), self.reference(2), self.cfg.physics.control_dt)
-                   if self.cfg.actions.velocity_target else None)
+        ref_next, dof_vel = self.action_inputs(self.cfg.actions.velocity_target)
         ctrl = self.action_map.targets(actions, ref_next, self.mask, dof_vel)
         blown = self.physics.step(ctrl)
         if blown.any():  # detect, reset, report: the state is unusable, the episode ends as a failure

@@ -9,6 +9,8 @@ the rest. MaskedMimic distils its masked controller from a teacher with DAgger i
 A teacher for one kind of episode (`label_teachers`: an episode label's prefix -> checkpoint, such as
 "joystick:joystick_sword_arm" for FSM A2's crouch-walk under the sword arm) labels the states of those
 episodes while they are not down.
+A teacher may map actions to PD targets otherwise than the student (env.actions: a clip teacher
+with actions.velocity_target, say): its label is then the student's action with the same PD targets.
 """
 from __future__ import annotations
 
@@ -18,7 +20,8 @@ import numpy as np
 import torch
 from torch import nn
 
-from mhc_core.sim.env import EnvConfig
+from mhc_core.sim.actions import ActionConfig, ActionMap
+from mhc_core.sim.env import EnvConfig, MHCEnv
 from mhc_core.training.checkpoint import CheckpointError, load_policy, world_differences
 from mhc_core.training.networks import ActorCritic
 
@@ -82,25 +85,32 @@ class LabelBuffer:
         self.size, self.pos = n, int(state["pos"])
 
 
-def load_teacher(path: str, env_cfg: EnvConfig, field: str) -> ActorCritic:
-    """A teacher policy, checked to act in the student's world on the student's observations."""
+def load_teacher(path: str, env_cfg: EnvConfig, field: str) -> tuple[ActorCritic, ActionConfig]:
+    """A teacher policy, checked to act in the student's world on the student's observations, and
+    its action mapping (which may differ from the student's: its labels are translated)."""
     teacher, teacher_env, _ = load_policy(path)
     if teacher.obs_size != env_cfg.obs_size:
         raise CheckpointError(f"{path}: distill.{field} observes {teacher.obs_size} values, this run {env_cfg.obs_size}")
-    differ = world_differences(teacher_env, env_cfg)
+    differ = [f for f in world_differences(teacher_env, env_cfg) if f != "actions"]
     if differ:
         raise CheckpointError(f"{path}: distill.{field} was trained with other env.{', env.'.join(differ)}: "
                               "its actions mean something else here")
-    return teacher
+    return teacher, teacher_env.actions
 
 
 class Teachers:
     def __init__(self, cfg: DistillConfig, env_cfg: EnvConfig):
-        self.walk = load_teacher(cfg.walk_teacher, env_cfg, "walk_teacher")
-        self.getup = load_teacher(cfg.getup_teacher, env_cfg, "getup_teacher") if cfg.getup_teacher else None
-        self.by_label = [(prefix, load_teacher(path, env_cfg, f"label_teachers[{prefix!r}]"))
-                         for prefix, path in (cfg.label_teachers or {}).items()]
-        self.by_route = [self.walk, self.getup, *(t for _, t in self.by_label)]  # indexed as route() numbers them
+        self.walk, walk_actions = load_teacher(cfg.walk_teacher, env_cfg, "walk_teacher")
+        self.getup, getup_actions = (load_teacher(cfg.getup_teacher, env_cfg, "getup_teacher") if cfg.getup_teacher
+                                     else (None, None))
+        labelled = [(prefix, *load_teacher(path, env_cfg, f"label_teachers[{prefix!r}]"))
+                    for prefix, path in (cfg.label_teachers or {}).items()]
+        self.by_label = [(prefix, teacher) for prefix, teacher, _ in labelled]
+        # both indexed as route() numbers the teachers
+        self.by_route = [self.walk, self.getup, *(teacher for _, teacher, _ in labelled)]
+        self.actions_by_route = [walk_actions, getup_actions, *(actions for _, _, actions in labelled)]
+        self.student_actions = env_cfg.actions
+        self._maps: dict[ActionConfig, ActionMap] = {}
 
     def route(self, down: np.ndarray, labels: list[str]) -> np.ndarray:
         """(N,) int: which teacher labels each row. 0 the walking teacher, 1 the get-up teacher
@@ -114,16 +124,30 @@ class Teachers:
         return out
 
     @torch.inference_mode()
-    def label(self, obs: torch.Tensor, route: np.ndarray) -> torch.Tensor:
-        """Each row's teacher action mean, the teacher `route` (from route()) names."""
-        used = np.unique(route)
-        if len(used) == 1:
-            return self.by_route[int(used[0])].act_mean(obs)
+    def label(self, obs: torch.Tensor, route: np.ndarray, env: MHCEnv | None = None) -> torch.Tensor:
+        """Each row's teacher action mean, the teacher `route` (from route()) names, in the student's
+        action mapping: `env` (the student's, at the state `obs` observes) is needed where a
+        teacher's mapping differs."""
         out = torch.empty(len(obs), self.walk.n_actions)
-        for k in used:
-            rows = torch.from_numpy(route == k)
-            out[rows] = self.by_route[int(k)].act_mean(obs[rows])
+        for k in np.unique(route):
+            rows = route == k
+            a = self.by_route[int(k)].act_mean(obs if rows.all() else obs[torch.from_numpy(rows)])
+            if self.actions_by_route[k] != self.student_actions:
+                a = torch.from_numpy(self._translate(a.numpy(), self.actions_by_route[k], env, rows))
+            out[torch.from_numpy(rows)] = a
         return out
+
+    def _translate(self, actions: np.ndarray, mapping: ActionConfig, env: MHCEnv | None, rows: np.ndarray) -> np.ndarray:
+        """Teacher actions under `mapping` -> the student's actions with the same PD targets."""
+        if env is None:
+            raise ValueError(f"a teacher with env.actions {mapping} labels for a student with {self.student_actions}: "
+                             "label() needs the env to translate its actions")
+        if mapping not in self._maps:
+            self._maps[mapping] = ActionMap(env.model, mapping)
+        ref_next, dof_vel = env.action_inputs(velocity=True)
+        ref_next, dof_vel, mask = ref_next[rows], dof_vel[rows], env.mask[rows]
+        targets = self._maps[mapping].targets(np.clip(actions, -1.0, 1.0), ref_next, mask, dof_vel)  # as its env would
+        return env.action_map.actions_for(targets, ref_next, mask, dof_vel)
 
 
 def distill_update(model: ActorCritic, opt: torch.optim.Optimizer, buffer: LabelBuffer, cfg: DistillConfig,

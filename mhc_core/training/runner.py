@@ -275,7 +275,7 @@ class DistillTrainer(Trainer):
             down = env.down  # on the ground, or a fallen start not up yet: the get-up teacher's
             route = self.teachers.route(down, env.labels)
             down_steps += int(down.sum())
-            self.buffer.add(obs, self.teachers.label(obs, route), torch.from_numpy(down))
+            self.buffer.add(obs, self.teachers.label(obs, route, env), torch.from_numpy(down))
             action, _ = self.model.act(obs)
             out = env.step(action.numpy())
             obs = torch.from_numpy(out.obs)
