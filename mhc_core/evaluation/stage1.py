@@ -76,15 +76,19 @@ def _turn(ex: MHCExecutor, targets, height=None) -> dict:
 
 
 def _stay_up(ex: MHCExecutor, seed: int, seconds=20.0, period=2.0, height=None) -> dict:
+    """Also each fall's episode, command number and the commands (speed m/s, heading rad) before and at it."""
     rng = np.random.default_rng(seed)
     ex.reset_batch(poses=["Idle_Ready"] * ex.n)
     fell = np.zeros(ex.n, bool)
-    for _ in range(int(seconds / period)):
-        ds = [joystick(float(rng.uniform(0, 1.5)), float(rng.uniform(-np.pi, np.pi)), height=height, seconds=period + 1)
-              for _ in range(ex.n)]
-        out = ex.execute_batch(ds, period)
-        fell |= np.array(["fallen" in o.events or o.state.fallen for o in out])
-    return {"episodes": ex.n, "stay_up_rate": float(1 - fell.mean())}
+    falls, before = [], [(0.0, 0.0)] * ex.n
+    for k in range(int(seconds / period)):
+        commands = [(float(rng.uniform(0, 1.5)), float(rng.uniform(-np.pi, np.pi))) for _ in range(ex.n)]
+        out = ex.execute_batch([joystick(v, h, height=height, seconds=period + 1) for v, h in commands], period)
+        now = np.array(["fallen" in o.events or o.state.fallen for o in out])
+        falls += [{"episode": int(i), "command": k, "before": before[i], "at": commands[i]} for i in np.flatnonzero(now & ~fell)]
+        fell |= now
+        before = commands
+    return {"episodes": ex.n, "stay_up_rate": float(1 - fell.mean()), "falls": falls}
 
 
 def _crouch(ex: MHCExecutor) -> dict:
