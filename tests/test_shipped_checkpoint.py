@@ -57,3 +57,22 @@ def test_backward_upper_diagnostic_measures_travel_along_the_command():
     assert abs(case["advance_m"]) < 2.0  # a second at walking pace, not a teleport
     # the same seed gives the same figure
     assert _backward_upper(clips=(None, "Atk_SlashDown"), heights=(0.73,), seconds=2.0, settle=1.0) == r
+
+
+def test_the_committed_clip_teacher_tracks_a_slash_and_a_taunt_whole():
+    """checkpoints/clip_teacher.pt (curriculum step 33's snapshot 350, a full-directive teacher with
+    actions.velocity_target, not the shipped controller): the Stage-1 clip check's rollout passes the
+    paper's failed-frame rule on Atk_SlashRight and Taunt_PoundChest (104 and 97 mm, session 19)."""
+    from mhc_core.evaluation.metrics import episode_metrics
+    from mhc_core.evaluation.stage1 import track_clip
+    from mhc_core.paths import REPO_ROOT
+
+    path = REPO_ROOT / "checkpoints" / "clip_teacher.pt"
+    assert path.stat().st_size < 20 * 2**20
+    ex = MHCExecutor(str(path), n=1, seed=0)
+    assert ex.env.cfg.actions.velocity_target
+    for name in ("Atk_SlashRight", "Taunt_PoundChest"):
+        body, g = track_clip(ex, name)
+        m = episode_metrics(body, g, ex.control_dt)
+        assert m.success and m.mpjpe_mm < 200, (name, m)
+    ex.close()
