@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
-from mhc_core.evaluation.stage1 import CLIPS, _clips
+from mhc_core.evaluation.stage1 import CLIPS, clip_check
 from mhc_core.executor import MHCExecutor
 
 
@@ -37,7 +37,7 @@ def main() -> None:
         raise SystemExit(f"{args.snapshots}: no policy_NNNNNN.pt snapshots in that range")
     rows = []
     for k, path in tqdm(picked, desc="clip check", unit="snapshot"):
-        cases = _clips(MHCExecutor(str(path), n=1, seed=0))["cases"]
+        cases = clip_check(MHCExecutor(str(path), n=1, seed=0))["cases"]
         rows.append({"iteration": k, "successes": int(sum(c["success"] for c in cases)),
                      "mean_mpjpe_mm": round(float(np.mean([c["mpjpe_mm"] for c in cases])), 1),
                      "clips": {c["clip"]: [round(c["mpjpe_mm"]), bool(c["success"])] for c in cases}})

@@ -15,7 +15,7 @@ import json
 
 import numpy as np
 
-from mhc_core.evaluation.stage1 import _stay_up
+from mhc_core.evaluation.stage1 import stay_up_check
 from mhc_core.executor import MHCExecutor
 from mhc_core.rotations import wrap_angle
 
@@ -28,7 +28,7 @@ def main() -> None:
     args = ap.parse_args()
     runs = {}
     for seed in (int(s) for s in args.seeds.split(",")):
-        runs[seed] = _stay_up(MHCExecutor(args.checkpoint, n=args.episodes, seed=seed), seed)
+        runs[seed] = stay_up_check(MHCExecutor(args.checkpoint, n=args.episodes, seed=seed), seed)
     falls = [f for r in runs.values() for f in r["falls"]]
     turns = sorted(round(abs(float(wrap_angle(f["at"][1] - f["before"][1]))), 2) for f in falls)
     total = args.episodes * len(runs)

@@ -35,11 +35,11 @@ def test_cli_only_writes_its_own_file_and_names_a_bad_check(tmp_path, monkeypatc
 
 
 def test_the_stay_up_check_names_each_fall_once_with_its_commands():
-    from mhc_core.evaluation.stage1 import _stay_up
+    from mhc_core.evaluation.stage1 import stay_up_check
     from mhc_core.executor import MHCExecutor
 
     # the shipped checkpoint, 20 episodes as `mhc eval stage1` runs them (3 of them fall, session 19)
-    r = _stay_up(MHCExecutor(n=20, seed=0), seed=0)
+    r = stay_up_check(MHCExecutor(n=20, seed=0), seed=0)
     assert len({f["episode"] for f in r["falls"]}) == len(r["falls"]) == round(20 * (1 - r["stay_up_rate"]))
     for f in r["falls"]:
         assert 0 <= f["command"] < 10 and 0 <= f["at"][0] <= 1.5 and abs(f["before"][1]) <= 3.15

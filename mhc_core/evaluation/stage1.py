@@ -75,7 +75,7 @@ def _turn(ex: MHCExecutor, targets, height=None) -> dict:
     return {"cases": rows, "within_2s": float(np.mean(ok))}
 
 
-def _stay_up(ex: MHCExecutor, seed: int, seconds=20.0, period=2.0, height=None) -> dict:
+def stay_up_check(ex: MHCExecutor, seed: int, seconds=20.0, period=2.0, height=None) -> dict:
     """Also each fall's episode, command number and the commands (speed m/s, heading rad) before and at it."""
     rng = np.random.default_rng(seed)
     ex.reset_batch(poses=["Idle_Ready"] * ex.n)
@@ -114,7 +114,7 @@ def track_clip(ex: MHCExecutor, name: str) -> tuple[np.ndarray, np.ndarray]:
     return body[1:n], g[1:n]
 
 
-def _clips(ex: MHCExecutor) -> dict:
+def clip_check(ex: MHCExecutor) -> dict:
     rows = []
     for name in CLIPS:
         body, g = track_clip(ex, name)
@@ -223,9 +223,9 @@ def stage1_checks(checkpoint=None, seed: int = 0, n: int = 8, stay_up_episodes: 
         "walk_run": lambda: _velocity_error(ex(4), [0.5, 0.8, 1.2, 1.5], height=height),
         "root_follow": lambda: _root_follow(ex(len(ROOT_FOLLOW_CLIPS))),
         "turn": lambda: _turn(ex(4), [np.pi / 2, -np.pi / 2, np.pi, 3 * np.pi / 4], height),
-        "stay_up_20s": lambda: _stay_up(ex(stay_up_episodes), seed, height=height),
+        "stay_up_20s": lambda: stay_up_check(ex(stay_up_episodes), seed, height=height),
         "crouch_walk": lambda: _crouch(ex(2)),
-        "clips": lambda: _clips(ex(1)),
+        "clips": lambda: clip_check(ex(1)),
         "getup": lambda: _getup(ex(n), seed),
         "backward_upper": lambda: _backward_upper(checkpoint=checkpoint, seed=seed),
     }
