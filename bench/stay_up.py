@@ -6,7 +6,7 @@ Not a test.
 
 Per seed the rate and the falls (episode, command number, the command before and the one it fell
 under: speed m/s, heading rad); in total the episodes, the falls and how far the heading had turned
-at each fall.
+at each fall after the first command.
 """
 from __future__ import annotations
 
@@ -30,7 +30,8 @@ def main() -> None:
     for seed in (int(s) for s in args.seeds.split(",")):
         runs[seed] = stay_up_check(MHCExecutor(args.checkpoint, n=args.episodes, seed=seed), seed)
     falls = [f for r in runs.values() for f in r["falls"]]
-    turns = sorted(round(abs(float(wrap_angle(f["at"][1] - f["before"][1]))), 2) for f in falls)
+    # the heading change a fall came under (none for a fall under the first command, from standing)
+    turns = sorted(round(abs(float(wrap_angle(f["at"][1] - f["before"][1]))), 2) for f in falls if f["before"])
     total = args.episodes * len(runs)
     print(json.dumps({"checkpoint": args.checkpoint, "episodes": total, "stayed_up": total - len(falls),
                       "stay_up_rate": round(1 - len(falls) / total, 3), "fall_turns_rad": turns,

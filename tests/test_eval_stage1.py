@@ -42,4 +42,6 @@ def test_the_stay_up_check_names_each_fall_once_with_its_commands():
     r = stay_up_check(MHCExecutor(n=20, seed=0), seed=0)
     assert len({f["episode"] for f in r["falls"]}) == len(r["falls"]) == round(20 * (1 - r["stay_up_rate"]))
     for f in r["falls"]:
-        assert 0 <= f["command"] < 10 and 0 <= f["at"][0] <= 1.5 and abs(f["before"][1]) <= 3.15
+        assert 0 <= f["command"] < 10 and 0 <= f["at"][0] <= 1.5
+        assert (f["before"] is None) == (f["command"] == 0)
+        assert f["before"] is None or abs(f["before"][1]) <= 3.15

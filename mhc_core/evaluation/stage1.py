@@ -76,11 +76,13 @@ def _turn(ex: MHCExecutor, targets, height=None) -> dict:
 
 
 def stay_up_check(ex: MHCExecutor, seed: int, seconds=20.0, period=2.0, height=None) -> dict:
-    """Also each fall's episode, command number and the commands (speed m/s, heading rad) before and at it."""
+    """Episodes from Idle_Ready under a new random joystick command every `period` s: the share that
+    never falls, and each fall's episode, command number and commands (speed m/s, heading rad) at it
+    and before it (None under the first command: the humanoid stood in its start pose)."""
     rng = np.random.default_rng(seed)
     ex.reset_batch(poses=["Idle_Ready"] * ex.n)
     fell = np.zeros(ex.n, bool)
-    falls, before = [], [(0.0, 0.0)] * ex.n
+    falls, before = [], [None] * ex.n
     for k in range(int(seconds / period)):
         commands = [(float(rng.uniform(0, 1.5)), float(rng.uniform(-np.pi, np.pi))) for _ in range(ex.n)]
         out = ex.execute_batch([joystick(v, h, height=height, seconds=period + 1) for v, h in commands], period)
