@@ -6,6 +6,7 @@ import pytest
 import torch
 
 from mhc_core import config as config_io
+from mhc_core.motion.clip import short_name
 from mhc_core.paths import REPO_ROOT
 from mhc_core.training.checkpoint import CheckpointError, load_policy, save_policy
 from mhc_core.training.config import TrainConfig
@@ -82,6 +83,49 @@ def test_a_label_teacher_labels_its_episodes_states_that_are_not_down(tmp_path):
         assert torch.allclose(labels[row], expect[k][row], atol=1e-6), row
     with pytest.raises(ValueError, match="label_teachers needs distill.walk_teacher"):
         DistillConfig(label_teachers={"full": arm})
+
+
+def test_a_clip_teacher_labels_full_episodes_on_its_clips_that_are_not_down(tmp_path):
+    walk, getup, arm, clip = (str(_teacher(tmp_path / f"{n}.pt", seed)) for n, seed in
+                              (("w", 1), ("g", 2), ("a", 3), ("c", 4)))
+    cfg = DistillConfig(walk_teacher=walk, getup_teacher=getup, label_teachers={"joystick": arm},
+                        clip_teachers={clip: ("Atk_SlashRight", "Taunt_Roar")})
+    teachers = Teachers(cfg, SMOKE.env)
+    assert teachers.needs_clips
+    episodes = ["full", "full", "full+joints", "root", "full", "joystick:root"]
+    clips = ["RL_Avatar_Atk_SlashRight_Motion", "WalkForward01", "Taunt_Roar", "Taunt_Roar", "Taunt_Roar", ""]
+    down = np.array([False, False, False, False, True, False])
+    route = teachers.route(down, episodes, clips)
+    # only whole directives (no joints masked) on its clips, and the get-up teacher's when down
+    assert route.tolist() == [3, 0, 0, 0, 1, 2]
+    obs = torch.randn(6, SMOKE.env.obs_size)
+    with torch.no_grad():
+        expect = load_policy(clip)[0].act_mean(obs)
+    assert torch.allclose(teachers.label(obs, route)[0], expect[0], atol=1e-6)
+    with pytest.raises(ValueError, match="needs each row's clip"):
+        teachers.route(down, episodes)
+    with pytest.raises(ValueError, match="clip_teachers needs distill.walk_teacher"):
+        DistillConfig(clip_teachers={clip: ("Taunt_Roar",)})
+
+
+def test_a_distilling_run_routes_by_clip_through_the_env(tmp_path):
+    cfg = _distill_cfg(tmp_path, iterations=1)
+    clip = str(_teacher(tmp_path / "clip.pt", seed=4))
+    cfg = dataclasses.replace(cfg, distill=dataclasses.replace(cfg.distill, clip_teachers={clip: tuple(cfg.env.clips)}))
+    trainer = DistillTrainer(cfg, tmp_path / "run")
+    seen = []
+    route = trainer.teachers.route
+    def spy(down, labels, clips=None):
+        seen.append((clips, route(down, labels, clips)))
+        return seen[-1][1]
+    trainer.teachers.route = spy
+    trainer.collect()
+    assert len(seen) == cfg.ppo.steps_per_env and all(len(clips) == cfg.env.n_envs for clips, _ in seen)
+    assert all(short_name(c) in cfg.env.clips for clips, _ in seen for c in clips)
+    # the smoke run's episodes are all whole directives of its one clip, none fallen: the clip teacher's
+    assert all((routes == 2).all() for _, routes in seen)
+    assert trainer.buffer.size == cfg.ppo.steps_per_env * cfg.env.n_envs
+    trainer.env.close()
 
 
 def test_a_teacher_from_another_world_is_a_clear_error(tmp_path):

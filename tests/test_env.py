@@ -503,7 +503,7 @@ def test_an_ending_episode_names_the_segment_holding_its_last_step(env):
     env.segments[0] = (("A", 0), ("B", 10))
     for t, expected in [(9, ("A", 9)), (10, ("B", 0)), (12, ("B", 2))]:
         env.t[0] = t
-        clips, since = env._ending_segments(np.array([0]))
+        clips, since = env.clip_segments(np.array([0]))
         assert (clips[0], int(since[0])) == expected
     env.segments[0], env.t[0] = saved
 

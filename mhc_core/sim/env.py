@@ -268,10 +268,11 @@ class MHCEnv:
             self._place_rows(np.where(users, self.values.shape[1], 0))
             self._slot[users] = -1
 
-    def _ending_segments(self, ids: np.ndarray) -> tuple[list[str], np.ndarray]:
-        """For humanoids `ids` ending their episodes now: the clip each was on (its segment's label)
-        and the steps since that segment began (since the last jump between clips, or the start):
-        the segment holding directive step t, the one the last step tracked."""
+    def clip_segments(self, ids: np.ndarray) -> tuple[list[str], np.ndarray]:
+        """For humanoids `ids`: the clip each is on (its segment's label; "" where the directive
+        is no clip's, a joystick's say) and the steps since that segment began (since the last jump
+        between clips, or the start): the segment holding directive step t, the one the last step
+        tracked, or the next step tracks where the episode goes on."""
         clips, since = [], np.zeros(len(ids), np.int64)
         for k, i in enumerate(ids):
             t = int(self.t[i])
@@ -389,7 +390,7 @@ class MHCEnv:
             info["episode_fallen_start"] = self.fallen_start[ids].copy()
             info["episode_got_up"] = self.got_up[ids].copy()
             info["episode_drifted"] = drifted[ids]  # ended by the drift rule (possibly the fall rule too)
-            info["episode_clip"], info["episode_since_jump"] = self._ending_segments(ids)
+            info["episode_clip"], info["episode_since_jump"] = self.clip_segments(ids)
             self._reset_ids(ids)
             # Only the reset rows changed: read and observe those alone.
             fresh = self.physics.read(ids)

@@ -8,7 +8,9 @@ states where env.down (on the ground now, or a fallen start not up again yet), t
 the rest. MaskedMimic distils its masked controller from a teacher with DAgger in the same way.
 A teacher for one kind of episode (`label_teachers`: an episode label's prefix -> checkpoint, such as
 "joystick:joystick_sword_arm" for FSM A2's crouch-walk under the sword arm) labels the states of those
-episodes while they are not down.
+episodes while they are not down. A clip teacher (`clip_teachers`: checkpoint -> clips, a full-directive
+tracker such as checkpoints/clip_teacher.pt) labels the states of fully specified episodes (mask
+"full", no joints masked: what such a teacher saw) while they are on one of its clips and not down.
 A teacher may map actions to PD targets otherwise than the student (env.actions: a clip teacher
 with actions.velocity_target, say): its label is then the student's action with the same PD targets.
 """
@@ -20,6 +22,7 @@ import numpy as np
 import torch
 from torch import nn
 
+from mhc_core.motion.clip import short_name
 from mhc_core.sim.actions import ActionConfig, ActionMap
 from mhc_core.sim.env import EnvConfig, MHCEnv
 from mhc_core.training.checkpoint import CheckpointError, load_policy, world_differences
@@ -33,6 +36,8 @@ class DistillConfig:
     # episode label prefix -> a teacher for those episodes' states that are not down (the first
     # prefix that matches); labels as MHCEnv.labels gives them, e.g. "joystick:joystick_sword_arm"
     label_teachers: dict[str, str] | None = None
+    # checkpoint -> clips: a teacher for the states of "full" episodes on those clips, not down
+    clip_teachers: dict[str, tuple[str, ...]] | None = None
     lr: float = 5e-5
     buffer: int = 32768  # samples kept (DAgger's aggregate, a ring: the oldest go first)
     minibatch: int = 4096
@@ -44,7 +49,7 @@ class DistillConfig:
         return self.walk_teacher is not None
 
     def __post_init__(self):
-        for field in ("getup_teacher", "label_teachers"):
+        for field in ("getup_teacher", "label_teachers", "clip_teachers"):
             if getattr(self, field) and self.walk_teacher is None:
                 raise ValueError(f"distill.{field} needs distill.walk_teacher (which labels the other states)")
         if not 0 < self.minibatch <= self.buffer:
@@ -106,19 +111,35 @@ class Teachers:
         labelled = [(prefix, *load_teacher(path, env_cfg, f"label_teachers[{prefix!r}]"))
                     for prefix, path in (cfg.label_teachers or {}).items()]
         self.by_label = [(prefix, teacher) for prefix, teacher, _ in labelled]
+        on_clips = [(frozenset(map(short_name, clips)), *load_teacher(path, env_cfg, f"clip_teachers[{path!r}]"))
+                    for path, clips in (cfg.clip_teachers or {}).items()]
+        self.by_clips = [clips for clips, _, _ in on_clips]
         # both indexed as route() numbers the teachers
-        self.by_route = [self.walk, self.getup, *(teacher for _, teacher, _ in labelled)]
-        self.actions_by_route = [walk_actions, getup_actions, *(actions for _, _, actions in labelled)]
+        self.by_route = [self.walk, self.getup, *(teacher for _, teacher, _ in labelled + on_clips)]
+        self.actions_by_route = [walk_actions, getup_actions, *(actions for _, _, actions in labelled + on_clips)]
         self.student_actions = env_cfg.actions
         self._maps: dict[ActionConfig, ActionMap] = {}
 
-    def route(self, down: np.ndarray, labels: list[str]) -> np.ndarray:
+    @property
+    def needs_clips(self) -> bool:
+        """Whether route() needs each row's clip (MHCEnv.clip_segments)."""
+        return bool(self.by_clips)
+
+    def route(self, down: np.ndarray, labels: list[str], clips: list[str] | None = None) -> np.ndarray:
         """(N,) int: which teacher labels each row. 0 the walking teacher, 1 the get-up teacher
-        (where `down`, when there is one), 2 + k the k-th label teacher (its episodes, not down)."""
+        (where `down`, when there is one), 2 + k the k-th label teacher (its episodes, not down),
+        then the clip teachers (rows of "full" episodes on their clips, not down)."""
         out = np.zeros(len(down), np.int64)
         for k, (prefix, _) in enumerate(self.by_label):
             hit = np.fromiter((lab.startswith(prefix) for lab in labels), bool, len(labels))
             out[hit & ~down & (out == 0)] = 2 + k
+        if self.by_clips:
+            if clips is None:
+                raise ValueError("Teachers.route: a clip teacher needs each row's clip (MHCEnv.clip_segments)")
+            full = np.fromiter((lab == "full" for lab in labels), bool, len(labels))
+            for k, teacher_clips in enumerate(self.by_clips):
+                hit = full & np.fromiter((short_name(c) in teacher_clips for c in clips), bool, len(clips))
+                out[hit & ~down & (out == 0)] = 2 + len(self.by_label) + k
         if self.getup is not None:
             out[down] = 1
         return out

@@ -28,7 +28,7 @@ from mhc_core.training.style import StyleReward
 
 CSV_FIELDS = ("iteration", "samples", "wall_s", "samples_per_s", "reward", "track", "style", "episode_length",
               "fall_rate", "drift_rate", "getup_rate", "approx_kl", "clip_frac", "lr", "value_loss", "eval_success", "eval_mpjpe_mm",
-              "blowups", "distill_loss", "distill_loss_down", "down_frac")
+              "blowups", "distill_loss", "distill_loss_down", "down_frac", "own_teacher_frac")
 
 
 class EpisodeTally:
@@ -269,12 +269,14 @@ class DistillTrainer(Trainer):
         self.buffer.load_state_dict(ck["labels"])
 
     def collect(self) -> dict:
-        env, tally, track, reward, down_steps = self.env, EpisodeTally(), [], [], 0
+        env, tally, track, reward, down_steps, own_steps = self.env, EpisodeTally(), [], [], 0, 0
         obs = torch.from_numpy(self.obs)
         for _ in range(self.cfg.ppo.steps_per_env):
             down = env.down  # on the ground, or a fallen start not up yet: the get-up teacher's
-            route = self.teachers.route(down, env.labels)
+            clips = env.clip_segments(np.arange(env.n))[0] if self.teachers.needs_clips else None
+            route = self.teachers.route(down, env.labels, clips)
             down_steps += int(down.sum())
+            own_steps += int((route >= 2).sum())
             self.buffer.add(obs, self.teachers.label(obs, route, env), torch.from_numpy(down))
             action, _ = self.model.act(obs)
             out = env.step(action.numpy())
@@ -284,7 +286,9 @@ class DistillTrainer(Trainer):
             tally.add(out.info)
         self.obs = obs.numpy()
         return {"reward": float(np.mean(reward)), "track": float(np.mean(track)), "style": "",
-                "down_frac": down_steps / (self.cfg.ppo.steps_per_env * env.n), **tally.row()}
+                "down_frac": down_steps / (self.cfg.ppo.steps_per_env * env.n),
+                # labelled by a label or clip teacher (an episode's own), not the walking or get-up one
+                "own_teacher_frac": own_steps / (self.cfg.ppo.steps_per_env * env.n), **tally.row()}
 
     def update(self) -> dict:
         return distill_update(self.model, self.opt, self.buffer, self.cfg.distill, self.generator)

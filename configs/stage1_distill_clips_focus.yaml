@@ -1,0 +1,41 @@
+# Curriculum step 35, session 20: step 34 (configs/stage1_distill_clips.yaml) from its snapshot 200
+# with the clip teacher's states a larger share. In step 34 only 1.5-4% of the labels were the clip
+# teacher's (own_teacher_frac): the fallen starts, the joystick and the masked episodes took the
+# rest, and the student, terminated at 0.5 m of body error, left a slash it lost within a few steps.
+# Here joystick episodes 0.25 (still the shipped checkpoint's own labels), fallen starts 0.15,
+# joints masked 0.15, "full" 8 of 12 presets, the slashes and taunts 20x, episodes ended at 1.0 m
+# of body error (the clip teacher's rule) so that the teacher labels the way back, and a buffer of
+# 131,072 samples.
+env:
+  n_envs: 128
+  nthread: 2
+  bank_size: 512
+  fallen_init_prob: 0.15
+  rising_start_prob: 0.5
+  getup_grace_steps: 150
+  rewards: {w_upright: 0.3, track_when_down: false}
+  max_path_error: 1.0
+  max_body_error: 1.0
+  clips: [WalkForward01, WalkForward02, WalkBackward01, WalkBackward02, WalkLeft01, WalkLeft02, WalkRight01, WalkRight02,
+          RunForward, RunBackward, RunLeft, RunRight, TurnLeft90, TurnLeft180, TurnRight90, TurnRight180,
+          Idle_Ready, Idle_Alert, Idle_Battle, "Idle_Ready(0)", "Idle_Alert(0)", "Idle_Battle(0)", Standoff_Circle,
+          Standoff_Swing, Atk_SlashRight, Atk_SlashLeft, Atk_SlashDown, Atk_SlashUp, Taunt_Roar, Taunt_PoundChest,
+          Taunt_ShieldKnock, Shield_BlockCrouch, Sword_ParryCrouch, Fall_Backward, Fall_Left, Fall_Right]
+  clip_weight_scale: {Atk_SlashRight: 20, Atk_SlashLeft: 20, Atk_SlashDown: 20, Atk_SlashUp: 20, Standoff_Swing: 4,
+                      Taunt_Roar: 20, Taunt_PoundChest: 20, Taunt_ShieldKnock: 20, Fall_Backward: 2, Fall_Left: 2,
+                      Fall_Right: 2}
+  episode:
+    mplus_prob: 0.3
+    joint_mask_prob: 0.15
+    mask_presets: [full, full, full, full, full, full, full, full, root, proprio, proprio_fk, keypoints]
+    joystick: {prob: 0.25, masks: [root, joystick_upper, joystick_sword_arm, joystick_sword_arm],
+               direction_probs: [0.35, 0.45, 0.1, 0.1], crouch_prob: 0.4}
+network: {log_std: -2.9}
+ppo: {steps_per_env: 32}  # the rollout's length; no PPO update runs
+distill: {walk_teacher: checkpoints/mhc_policy.pt,
+          clip_teachers: {checkpoints/clip_teacher.pt: [Atk_SlashRight, Atk_SlashLeft, Atk_SlashDown, Atk_SlashUp,
+                                                        Taunt_Roar, Taunt_PoundChest, Taunt_ShieldKnock, Idle_Ready,
+                                                        Idle_Battle]},
+          lr: 0.0001, buffer: 131072, minibatch: 4096, updates: 16}
+run: {name: stage1_distill_clips_focus, max_wall_s: 5400, save_every: 10, eval_every: 10, eval_clips: 16, eval_steps: 150,
+      snapshot_every: 25, torch_threads: 2, init_from: runs/stage1_distill_clips/snapshots/policy_000200.pt}
