@@ -17,6 +17,7 @@ from mhc_core import rotations as R
 from mhc_core.directives.directive import Directive, DirectiveError
 from mhc_core.directives.episodes import place
 from mhc_core.directives.layout import LAYOUT
+from mhc_core.directives.turning import DEFAULT_TURN_RATE, limit_turn
 from mhc_core.executor_api import HumanoidState, StepResult
 from mhc_core.motion.library import load_library
 from mhc_core.sim.env import MHCEnv
@@ -64,7 +65,10 @@ def _continues(new: Directive, old: Directive | None) -> bool:
 
 class MHCExecutor:
     def __init__(self, checkpoint: str | Path | None = None, n: int = 1, seed: int = 0, record: bool = True,
-                 max_directive_seconds: float = 30.0):
+                 max_directive_seconds: float = 30.0, turn_rate: float | None = DEFAULT_TURN_RATE):
+        """`turn_rate` (rad/s): a directive's commanded heading (a joystick's) is turned toward at
+        no more than this from the humanoid's heading when it starts (directives/turning.py);
+        None gives the controller the heading at once (as it does to a humanoid on the ground)."""
         from mhc_core.training.checkpoint import load_policy
 
         self.model, env_cfg, self.meta = load_policy(checkpoint or SHIPPED_CHECKPOINT)
@@ -78,7 +82,7 @@ class MHCExecutor:
         cfg = env_cfg.driven(n_envs=n, episode=episode, compute_rewards=False, seed=seed, clips=None,
                              nthread=1 if n < 16 else env_cfg.nthread)
         self.env = MHCEnv(cfg, library=load_library())
-        self.n, self.seed, self.record = n, seed, record
+        self.n, self.seed, self.record, self.turn_rate = n, seed, record, turn_rate
         self.control_dt = cfg.physics.control_dt
         self.rng = np.random.default_rng(seed)
         self._step = np.zeros(n, np.int64)
@@ -132,15 +136,19 @@ class MHCExecutor:
         return self.reset_batch([position] * self.n, [heading] * self.n, [pose] * self.n, seed)[0]
 
     # -- execution -------------------------------------------------------------------------
-    def _start(self, i: int, d: Directive) -> None:
+    def _start(self, i: int, d: Directive, from_step: int = 0) -> None:
+        """Humanoid i follows `d`, from step `from_step` (a combination played on)."""
         if not isinstance(d, Directive):
             raise DirectiveError(f"execute() needs a Directive, got {type(d).__name__}")
+        s = self.env.state
+        yaw_now = float(R.heading(s.body_rot[i, 0]))
         if d.frame == "humanoid":  # anchor at the humanoid's own position and heading
-            s = self.env.state
             d0 = d.values[0]
             yaw_clip = float(np.arctan2(d0[LAYOUT.slices["root_rot"]][1], d0[LAYOUT.slices["root_rot"]][0]))
-            yaw_now = float(R.heading(s.body_rot[i, 0]))
             d = place(d, yaw_now - yaw_clip, s.body_pos[i, 0, :2])
+        # a humanoid on the ground has no heading to turn from: its pelvis's points anywhere
+        if self.turn_rate is not None and not self._fallen[i]:
+            d = limit_turn(d, yaw_now, self.turn_rate, min(from_step, d.length - 1))
         self.env.set_directive(i, d)
         self._active[i] = d
         self._step[i] = 0
@@ -154,7 +162,7 @@ class MHCExecutor:
         for i, d in enumerate(directives):
             if d is not self._given[i]:
                 keep = self._step[i] if _continues(d, self._given[i]) else None
-                self._start(i, d)
+                self._start(i, d, keep or 0)
                 if keep is not None:  # same clip part, new joystick part: play on
                     self._step[i] = self.env.t[i] = min(keep, self.env.length[i])
                 self._given[i] = d

@@ -234,6 +234,7 @@ def mhc_backend(checkpoint: Path | None) -> tuple[ExecutorFactory, dict[str, Any
     """The MHC executor factory, the directive builders and an id naming the checkpoint."""
     try:
         from mhc_core.directives.builders import REGISTRY
+        from mhc_core.directives.turning import DEFAULT_TURN_RATE
         from mhc_core.executor import SHIPPED_CHECKPOINT, MHCExecutor
     except ImportError as exc:
         raise PlanError(f"the MHC executor is not available ({exc})") from None
@@ -245,7 +246,8 @@ def mhc_backend(checkpoint: Path | None) -> tuple[ExecutorFactory, dict[str, Any
     def make(n: int, seed: int) -> Any:
         _one_torch_thread()
         return MHCExecutor(checkpoint=path, n=n, seed=seed)
-    return make, dict(REGISTRY), f"MHCExecutor:{digest}"
+    # the turn rate changes what an action does: data collected under another is stale
+    return make, dict(REGISTRY), f"MHCExecutor:{digest}:turn_rate={DEFAULT_TURN_RATE}"
 
 
 def _one_torch_thread() -> None:

@@ -182,3 +182,25 @@ def test_clip_finished_fires_when_the_clip_part_of_a_combination_ends(ex):
     assert "clip_finished" not in ex.execute(walk_and_slash, slash.duration - 0.2).events
     assert "clip_finished" in ex.execute(walk_and_slash, 0.4).events
     assert joystick(0.5, 0.0, seconds=2.0).playing_length == 60
+
+
+def _directive_headings(e, n):
+    rot = e.env.values[0, :n, LAYOUT.slices["root_rot"]]
+    return np.arctan2(rot[:, 1], rot[:, 0])
+
+
+def test_the_executor_turns_a_joystick_heading_at_its_turn_rate(policy_file):
+    limited, at_once = MHCExecutor(policy_file, n=1, seed=3, turn_rate=2.0), MHCExecutor(policy_file, n=1, seed=3, turn_rate=None)
+    for e in (limited, at_once):
+        e.reset(heading=0.0)
+        e.execute(joystick(0.0, np.pi / 2), 1 / 30)
+    h = _directive_headings(limited, 40)
+    assert h[0] == pytest.approx(2.0 / 30, abs=1e-4) and (np.diff(h[:23]) > 0).all()
+    assert np.allclose(h[24:], np.pi / 2, atol=1e-5)  # pi/2 at 2 rad/s: 0.79 s, 24 steps
+    assert np.allclose(_directive_headings(at_once, 40), np.pi / 2, atol=1e-5)
+    # on the ground the pelvis's heading is no heading to turn from: the command as it is
+    limited.reset(pose="fallen")
+    limited.execute(joystick(0.0, np.pi / 2), 1 / 30)
+    assert np.allclose(_directive_headings(limited, 40), np.pi / 2, atol=1e-5)
+    for e in (limited, at_once):
+        e.close()
