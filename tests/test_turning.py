@@ -1,3 +1,5 @@
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -46,6 +48,11 @@ def test_what_has_no_commanded_heading_comes_back_unchanged():
     assert commanded_heading(idle(2)) is None  # no root orientation given
     near = joystick(0.5, 0.3, seconds=1)
     assert limit_turn(near, 0.3) is near  # already facing it
+    for axis in ([0.0, 1.0, 0.0], [1.0, 0.0, 0.0]):  # pitched or rolled: not a heading alone
+        values = near.values.copy()
+        values[:, SL["root_rot"]] = R.quat_to_6d(R.axis_angle_to_quat(np.array(axis), 0.2))
+        tilted = dataclasses.replace(near, values=values)
+        assert commanded_heading(tilted) is None and limit_turn(tilted, 2.0) is tilted
 
 
 def test_a_combination_turns_its_joystick_part_from_the_step_it_plays_on():

@@ -1,10 +1,10 @@
 """A commanded heading turned toward at a finite rate, as a game character's joystick turns it.
 
 Why: a joystick directive (builders.joystick) holds one heading from its first step, so a new
-command 2.5 rad away asks for the turn at once. The shipped controller fell in 7 of 8 of the
-stay-up check's falls right after such a jump (1.75-2.55 rad; model card, session 19). The data's
-turns go no faster than about 3 rad/s (TurnLeft90 and TurnRight90 peak at 3.3-3.6 rad/s over
-9-frame means), and a directive that asks for no more is one the controller has seen the like of.
+command 2.5 rad away asks for the turn at once. 19 of the shipped controller's 20 falls in 180
+stay-up episodes came right after such a jump (1.75-3.11 rad; model card, session 20). The data's
+quarter turns peak at 3.3-3.6 rad/s (TurnLeft90, TurnRight90, over 9-frame means): a directive that
+asks for no more is one the controller has seen the like of.
 """
 from __future__ import annotations
 
@@ -16,8 +16,8 @@ from mhc_core import rotations as R
 from mhc_core.directives.directive import Directive, DirectiveError
 from mhc_core.directives.layout import LAYOUT
 
-# rad/s: the data's fastest quarter turns (above); the stay-up check's fall rate did not move
-# between 2 and 4 (model card, session 20)
+# rad/s: below the data's quarter-turn peaks; the stay-up check kept up 116, 117 and 113 of 120
+# episodes at 1.5, 2 and 3 rad/s, 107 with the heading at once (model card, session 20)
 DEFAULT_TURN_RATE = 2.0
 
 
@@ -28,7 +28,7 @@ def commanded_heading(d: Directive) -> float | None:
     if not d.mask[sl].all():
         return None
     rot = d.values[:, sl]
-    if np.ptp(rot, axis=0).max() > 1e-6 or abs(rot[0, 2]) > 1e-6:  # moving, or not yaw-only
+    if np.ptp(rot, axis=0).max() > 1e-6 or abs(rot[0, 2]) > 1e-6 or abs(rot[0, 5]) > 1e-6:  # moving, or tilted
         return None
     return float(np.arctan2(rot[0, 1], rot[0, 0]))
 
