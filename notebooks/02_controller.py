@@ -70,6 +70,8 @@ display(Markdown("\n".join(rows)))
 # humanoids in one environment and `execute_batch` gives each its own directive (with `n=1`,
 # `execute(directive, seconds)` is the same thing for one humanoid: the FSM engine's
 # interface). Passing the same directive object again continues it; a new object restarts.
+# A joystick's heading is turned toward from the humanoid's own at 2 rad/s
+# (`MHCExecutor(turn_rate=...)`; None hands it over at once).
 # The humanoids start a few metres apart, standing; the VR humanoid starts in the first frame
 # of the recorded clip, because a world-frame directive is not moved to the humanoid.
 
