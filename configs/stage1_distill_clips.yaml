@@ -5,8 +5,9 @@
 # fully specified episodes (mask "full", no joints masked: all it was trained on) on its 9 clips,
 # not down; everything else, the joystick and the get-up included, keeps the shipped checkpoint's
 # own action (self-labelling: it anchors what the student does already). The shipped checkpoint's
-# episode mix, with more whole directives ("full" 5 of 11 presets, joint masks 0.3) and the
-# slashes and taunts at 5x, so that about a tenth of the labels are the clip teacher's.
+# episode mix, with more whole directives ("full" 7 of 13 presets, joint masks 0.3, joystick
+# episodes 0.4) and the slashes and taunts at 10x. The clip teacher labelled 2.5% of the states
+# (own_teacher_frac, 0.2-6.4%): step 35 (stage1_distill_clips_focus.yaml) gives it more.
 env:
   n_envs: 128
   nthread: 2
