@@ -143,8 +143,7 @@ class MHCExecutor:
         s = self.env.state
         yaw_now = float(R.heading(s.body_rot[i, 0]))
         if d.frame == "humanoid":  # anchor at the humanoid's own position and heading
-            d0 = d.values[0]
-            yaw_clip = float(np.arctan2(d0[LAYOUT.slices["root_rot"]][1], d0[LAYOUT.slices["root_rot"]][0]))
+            yaw_clip = float(R.yaw_of_6d(d.values[0, LAYOUT.slices["root_rot"]]))
             d = place(d, yaw_now - yaw_clip, s.body_pos[i, 0, :2])
         # a humanoid on the ground has no heading to turn from: its pelvis's points anywhere
         if self.turn_rate is not None and not self._fallen[i]:

@@ -80,6 +80,12 @@ def quat_to_6d(q: np.ndarray) -> np.ndarray:
     return np.concatenate([m[..., :, 0], m[..., :, 1]], axis=-1)
 
 
+def yaw_of_6d(r: np.ndarray) -> np.ndarray:
+    """The yaw of a 6D rotation's x axis (quat_to_6d's first column), in the input's precision: a
+    directive's root_rot row -> the heading it faces."""
+    return np.arctan2(r[..., 1], r[..., 0])
+
+
 def axis_angle_to_quat(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
     axis = np.asarray(axis, dtype=np.float64)
     angle = np.asarray(angle, dtype=np.float64)[..., None]

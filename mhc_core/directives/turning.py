@@ -30,7 +30,7 @@ def commanded_heading(d: Directive) -> float | None:
     rot = d.values[:, sl]
     if np.ptp(rot, axis=0).max() > 1e-6 or abs(rot[0, 2]) > 1e-6 or abs(rot[0, 5]) > 1e-6:  # moving, or tilted
         return None
-    return float(np.arctan2(rot[0, 1], rot[0, 0]))
+    return float(R.yaw_of_6d(rot[0]))
 
 
 def limit_turn(d: Directive, heading_now: float, rate: float = DEFAULT_TURN_RATE, from_step: int = 0) -> Directive:

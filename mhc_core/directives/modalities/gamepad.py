@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 
+from mhc_core import rotations as R
 from mhc_core.directives.directive import Directive, DirectiveError
 from mhc_core.directives.layout import LAYOUT
 
@@ -58,8 +59,7 @@ def gamepad_to_joystick(axes, heading: float = 0.0, max_speed: float = 2.0, seco
 
 def directive_heading(d: Directive) -> float:
     """The heading a joystick directive asks for (pass it back as `heading` on the next poll)."""
-    r = d.values[0, LAYOUT.slices["root_rot"]]
-    return float(math.atan2(r[1], r[0]))
+    return float(R.yaw_of_6d(d.values[0, LAYOUT.slices["root_rot"]].astype(np.float64)))
 
 
 def read_gamepad(index: int = 0) -> list[float]:
