@@ -155,3 +155,18 @@ def test_segments_start_anywhere_leaving_min_frames_when_asked():
     spans = [segment_span(rng, 100, 20, any_start_min_frames=30) for _ in range(400)]
     assert max(a for a, _ in spans) == 70 and all(b - a == 20 for a, b in spans)
     assert {segment_span(rng, 10, 150, any_start_min_frames=30) for _ in range(20)} == {(0, 10)}
+
+
+def test_one_segment_prob_makes_that_share_of_episodes_one_segment(lib):
+    from mhc_core.directives.episodes import sample_segments
+
+    src = ClipDirectives(lib)
+
+    def one_segment_share(cfg, n=200):
+        return np.mean([len(sample_segments(src, np.random.default_rng(s), cfg)) == 1 for s in range(n)])
+
+    assert one_segment_share(EpisodeConfig(mplus_prob=0.0)) < 0.05  # 300 steps of 120-240-frame segments
+    assert 0.2 < one_segment_share(EpisodeConfig(mplus_prob=0.0, one_segment_prob=0.3)) < 0.4
+    assert one_segment_share(EpisodeConfig(mplus_prob=0.0, one_segment_prob=1.0), 20) == 1.0
+    with pytest.raises(ValueError, match="one_segment_prob must be in"):
+        EpisodeConfig(one_segment_prob=1.5)

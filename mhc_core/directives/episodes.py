@@ -29,6 +29,10 @@ class EpisodeConfig:
     # does, at most `length` steps: no jump between clips, which a full-directive teacher cannot
     # follow (it has no catch-up to learn; step 24b lost 15% of its episodes at the jumps).
     one_segment: bool = False
+    # The chance that an episode is one segment when one_segment is off: a distilled student meets
+    # a full-directive teacher's clips as the teacher was trained on them (no jump into the clip)
+    # and still learns to catch up across jumps in the other episodes.
+    one_segment_prob: float = 0.0
     mplus_prob: float = 0.5  # chance that a segment is an upper/lower recombination (M+)
     random_yaw: bool = True
     mask_presets: tuple[str, ...] = TRAINING_PRESETS
@@ -36,6 +40,10 @@ class EpisodeConfig:
     joint_mask_max_fraction: float = 0.75
     joystick: JoystickEpisodes = JoystickEpisodes()  # synthetic joystick root commands (off by default)
     stand_height: float = STAND_HEIGHT  # m, a joystick episode's pelvis height when not crouched
+
+    def __post_init__(self):
+        if not 0.0 <= self.one_segment_prob <= 1.0:
+            raise ValueError(f"episode.one_segment_prob must be in [0, 1], got {self.one_segment_prob}")
 
 
 class ClipDirectives:
@@ -94,10 +102,12 @@ def place(d: Directive, yaw: float, start_xy) -> Directive:
 
 
 def sample_segments(source: ClipDirectives, rng: np.random.Generator, cfg: EpisodeConfig) -> list[Directive]:
-    """Segments covering L steps (the first alone under one_segment), each rotated at random and
-    placed where the previous one ended."""
+    """Segments covering L steps (the first alone under one_segment, or by one_segment_prob), each
+    rotated at random and placed where the previous one ended."""
     segments, total, end_xy = [], 0, np.zeros(2)
     lo, hi = cfg.segment_frames
+    # Drawn only when asked for, so episodes of configs without it are the same draws as before.
+    one = cfg.one_segment or (cfg.one_segment_prob > 0 and rng.random() < cfg.one_segment_prob)
     while total < cfg.length:
         want = min(int(rng.integers(lo, hi + 1)), cfg.length - total)
         seg = source.segment(rng, cfg, max(want, 2))
@@ -106,7 +116,7 @@ def sample_segments(source: ClipDirectives, rng: np.random.Generator, cfg: Episo
         segments.append(seg)
         total += seg.length
         end_xy = seg.values[-1, LAYOUT.slices["root_xy"]]
-        if cfg.one_segment:  # the episode ends with its first segment: draw no more
+        if one:  # the episode ends with its first segment: draw no more
             break
     return segments
 

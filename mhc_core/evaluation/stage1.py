@@ -210,10 +210,12 @@ def validate_checks(only) -> None:
         raise ValueError(f"unknown Stage-1 check(s) {unknown}; known: {list(CHECKS)}")
 
 
-def stage1_checks(checkpoint=None, seed: int = 0, n: int = 8, stay_up_episodes: int = 20,
+def stage1_checks(checkpoint=None, seed: int = 0, getup_trials: int = 64, stay_up_episodes: int = 20,
                   height: float | None = None, only: tuple[str, ...] | None = None) -> dict:
-    """`n` get-up trials; `stay_up_episodes` 20 s episodes (the issue's target is over 20: with 8 the
-    rate moved 0.75-1.0 between seeds); joystick commands at pelvis `height` (default: STAND_HEIGHT).
+    """`getup_trials` get-up trials (8 until session 21: the shipped checkpoint got up in 7 of those
+    8 and in 31 of 64 in bench/getup_trials.py); `stay_up_episodes` 20 s episodes (the issue's target
+    is over 20: with 8 the rate moved 0.75-1.0 between seeds); joystick commands at pelvis `height`
+    (default: STAND_HEIGHT).
     `only`: the CHECKS to run (default all); `targets` then covers those alone."""
     validate_checks(only)
     height = STAND_HEIGHT if height is None else float(height)
@@ -228,7 +230,7 @@ def stage1_checks(checkpoint=None, seed: int = 0, n: int = 8, stay_up_episodes: 
         "stay_up_20s": lambda: stay_up_check(ex(stay_up_episodes), seed, height=height),
         "crouch_walk": lambda: _crouch(ex(2)),
         "clips": lambda: clip_check(ex(1)),
-        "getup": lambda: _getup(ex(n), seed),
+        "getup": lambda: _getup(ex(getup_trials), seed),
         "backward_upper": lambda: _backward_upper(checkpoint=checkpoint, seed=seed),
     }
     result = {"joystick_height_m": height}
