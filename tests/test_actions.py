@@ -33,6 +33,20 @@ def test_the_velocity_target_leads_by_kv_over_kp_on_given_dofs_alone(model):
         lead.targets(a, ref, mask)
 
 
+def test_actions_for_inverts_targets_and_says_how_far_out_of_reach_unclipped(model):
+    """Targets a mapping reaches come back as the actions that gave them; a lead of 0.1 s x 8 rad/s
+    is 1.6 units of the 0.5 rad residual, clipped to 1 unless asked not to."""
+    plain, lead = ActionMap(model, ActionConfig()), ActionMap(model, ActionConfig(velocity_target=True))
+    ref = np.zeros((1, LAYOUT.size), np.float32)
+    mask = preset("full")[None]
+    vel = np.full((1, DOF.stop - DOF.start), 8.0, np.float32)
+    a = np.linspace(-0.9, 0.9, model.nu, dtype=np.float32)[None]
+    assert np.allclose(plain.actions_for(plain.targets(a, ref, mask), ref, mask), a, atol=1e-5)
+    zero_lead = plain.targets(np.zeros_like(a), ref, mask)  # the plain mapping's targets at a = 0
+    assert np.allclose(lead.actions_for(zero_lead, ref, mask, vel, clip=False), -1.6, atol=1e-5)
+    assert np.allclose(lead.actions_for(zero_lead, ref, mask, vel), -1.0)
+
+
 def test_the_directive_velocity_is_a_wrapped_central_difference():
     before, after = np.zeros((1, LAYOUT.size)), np.zeros((1, LAYOUT.size))
     before[0, DOF.start], after[0, DOF.start] = 0.1, 0.4

@@ -79,11 +79,13 @@ class ActionMap:
         return base + scale * actions
 
     def actions_for(self, targets: np.ndarray, ref_next: np.ndarray, mask: np.ndarray,
-                    dof_velocity: np.ndarray | None = None) -> np.ndarray:
-        """The actions in [-1, 1] whose PD targets are `targets` (clipped where none reach them): how a
-        policy of another action mapping's targets read in this one's (distillation across mappings)."""
+                    dof_velocity: np.ndarray | None = None, clip: bool = True) -> np.ndarray:
+        """The actions in [-1, 1] whose PD targets are `targets` (clipped where none reach them; with
+        `clip` off, beyond +-1 where they lie outside this mapping's reach): how a policy of another
+        action mapping's targets read in this one's (distillation across mappings)."""
         base, scale = self._base_and_scale(ref_next, mask, dof_velocity)
-        return np.clip((targets - base) / scale, -1.0, 1.0).astype(np.float32)
+        actions = (targets - base) / scale
+        return (np.clip(actions, -1.0, 1.0) if clip else actions).astype(np.float32)
 
     def _base_and_scale(self, ref_next: np.ndarray, mask: np.ndarray, dof_velocity: np.ndarray | None):
         """targets = base + scale * actions, each (N, DoFs)."""
