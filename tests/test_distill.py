@@ -1,5 +1,6 @@
 import csv
 import dataclasses
+import types
 
 import numpy as np
 import pytest
@@ -10,7 +11,9 @@ from mhc_core.motion.clip import short_name
 from mhc_core.paths import REPO_ROOT
 from mhc_core.training.checkpoint import CheckpointError, load_policy, save_policy
 from mhc_core.training.config import TrainConfig
-from mhc_core.training.distill import DistillConfig, LabelBuffer, Teachers
+from mhc_core.directives.layout import LAYOUT
+from mhc_core.sim.observations import PROPRIO_SIZE, directive_root_heights
+from mhc_core.training.distill import DistillConfig, LabelBuffer, Teachers, distill_update, teacher_view
 from mhc_core.training.networks import ActorCritic
 from mhc_core.training.runner import DistillTrainer, trainer_for
 
@@ -41,13 +44,17 @@ def test_the_label_buffer_keeps_the_last_samples_and_round_trips():
     buf.add(torch.arange(6.).reshape(3, 2), torch.tensor([[0.], [1.], [2.]]), torch.tensor([True, False, True]))
     buf.add(torch.arange(6., 14.).reshape(4, 2), torch.tensor([[3.], [4.], [5.], [6.]]), torch.tensor([False] * 4))
     assert buf.size == 5 and sorted(buf.target[:, 0].tolist()) == [2., 3., 4., 5., 6.]
-    obs, target, down = buf.sample(50, torch.Generator().manual_seed(0))
-    assert torch.equal(obs[:, 0], 2 * target[:, 0])  # triples stay together
-    assert torch.equal(down, target[:, 0] == 2)
+    buf.add(torch.tensor([[14., 15.]]), torch.tensor([[7.]]), torch.tensor([False]), torch.tensor([True]))
+    obs, target, down, raised = buf.sample(50, torch.Generator().manual_seed(0))
+    assert torch.equal(obs[:, 0], 2 * target[:, 0])  # samples stay together
+    assert torch.equal(down, target[:, 0] == 2) and torch.equal(raised, target[:, 0] == 7)
     again = LabelBuffer(5, 2, 1)
     again.load_state_dict(buf.state_dict())
     assert torch.equal(again.obs, buf.obs) and torch.equal(again.down, buf.down)
-    assert again.pos == buf.pos and again.size == buf.size
+    assert torch.equal(again.raised, buf.raised) and again.pos == buf.pos and again.size == buf.size
+    old = {k: v for k, v in buf.state_dict().items() if k != "raised"}  # saved before distill.rise_height
+    again.load_state_dict(old)
+    assert not again.raised.any()
     with pytest.raises(CheckpointError, match="does not fit"):
         LabelBuffer(4, 2, 1).load_state_dict(buf.state_dict())
 
@@ -64,6 +71,45 @@ def test_down_states_get_the_getup_teachers_label(tmp_path):
     assert torch.allclose(labels[down], g[down], **close) and torch.allclose(labels[~down], w[~down], **close)
     assert not torch.allclose(w, g, atol=1e-2)
     assert torch.allclose(teachers.label(obs, teachers.route(np.zeros(6, bool), [""] * 6)), w, **close)
+
+
+def test_the_walking_teacher_sees_a_rising_start_under_a_standing_directive_asked_to_rise():
+    n, obs = 5, torch.rand(5, SMOKE.env.obs_size)
+    heights = directive_root_heights(obs.numpy())
+    assert heights.shape[1] == len(SMOKE.env.window)
+    heights[:] = 0.73  # standing
+    heights[3] = 0.55  # a crouch: not raised
+    assert obs[0, PROPRIO_SIZE + 2] == pytest.approx(0.73)  # the first window step's root height
+    mask = np.ones((n, LAYOUT.size), bool)
+    mask[4, LAYOUT.slices["root_z"]] = False  # no height given: not raised
+    env = types.SimpleNamespace(rising=np.array([True, True, False, True, True]), mask=mask)
+    route = np.array([0, 2, 0, 0, 0])  # row 1 has its own teacher
+    seen = teacher_view(obs, route, env, rise_height=0.9)
+    raised = directive_root_heights(seen.numpy())
+    assert np.allclose(raised[0], 0.9) and torch.equal(seen[0, :PROPRIO_SIZE], obs[0, :PROPRIO_SIZE])
+    assert torch.equal(seen[1:], obs[1:])
+    assert teacher_view(obs, route, env, rise_height=None) is obs
+    with pytest.raises(ValueError, match="rise_height"):
+        DistillConfig(walk_teacher="w.pt", rise_height=0.5)
+
+
+def test_rise_weight_weighs_the_raised_labels_in_the_loss():
+    def loss_after_one_step(weight):
+        torch.manual_seed(0)
+        model = ActorCritic(SMOKE.env.obs_size, 1, SMOKE.network)
+        buf = LabelBuffer(64, SMOKE.env.obs_size, 1)
+        raised = torch.arange(64) < 8
+        buf.add(torch.randn(64, SMOKE.env.obs_size), torch.where(raised, 5.0, 0.0)[:, None], torch.zeros(64, dtype=torch.bool), raised)
+        cfg = DistillConfig(walk_teacher="w.pt", minibatch=64, buffer=64, updates=1, rise_weight=weight)
+        log = distill_update(model, torch.optim.SGD(model.actor.parameters(), lr=0.0), buf, cfg,
+                             torch.Generator().manual_seed(0))
+        return log
+    plain, weighted = loss_after_one_step(1.0), loss_after_one_step(10.0)
+    # the same per-row errors; the raised rows (the large ones) count ten times in the loss
+    assert plain["distill_loss_raised"] == pytest.approx(weighted["distill_loss_raised"])
+    assert weighted["distill_loss"] > plain["distill_loss"] * 2
+    with pytest.raises(ValueError, match="rise_weight"):
+        DistillConfig(walk_teacher="w.pt", rise_weight=0.0)
 
 
 def test_a_label_teacher_labels_its_episodes_states_that_are_not_down(tmp_path):

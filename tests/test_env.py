@@ -275,11 +275,14 @@ def test_a_fallen_start_counts_as_up_again_once_the_pelvis_is_up_in_a_pose_not_d
     assert env.fallen_start.all() and not env.got_up.any()
     stand = hold_directive(lib, *BALANCED, 300)
     env.set_directive(0, stand)
+    assert not env.rising.any()  # on the ground
     env.place([0], stand.qpos[:1], np.zeros((1, 37)))  # as if it had got up
     assert env.down.all()
+    assert env.rising.tolist() == [True, False]  # off the ground, not counted up yet
     env.step(np.zeros((2, 31)))
     assert env.got_up.tolist() == [True, False]
     assert env.down.tolist() == [False, True]
+    assert not env.rising.any()
     env.fallen_steps[0] = 1  # down again after getting up: on the ground now
     assert env.down.all()
     state = env.get_state()

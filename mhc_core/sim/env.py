@@ -176,6 +176,12 @@ class MHCEnv:
         down), or whose fallen start is not up again yet."""
         return (self.fallen_start & ~self.got_up) | (self.fallen_steps > 0)
 
+    @property
+    def rising(self) -> np.ndarray:
+        """(N,) fallen starts off the ground that have not stood up yet (the pelvis never above
+        GOT_UP_PELVIS in a pose that is not down): the part of a get-up after leaving the ground."""
+        return self.fallen_start & ~self.got_up & ~self.is_fallen(self.state)
+
     def get_state(self) -> dict:
         """Everything needed to continue bit-for-bit (the bank is stored as its seeds; every
         episode's rows are placed first, the numbers they would have had)."""

@@ -41,6 +41,14 @@ assert _OBS_ROOT_VECS == slice(0, 15) and _OBS_FRAME_FREE.start == 15 and _OBS_G
 assert _OBS_GLOBAL.stop == OBS_STEP and _GLOBAL.stop == LAYOUT.size  # the three blocks are the whole view
 
 
+def directive_root_heights(obs: np.ndarray) -> np.ndarray:
+    """(N, W) view into observation rows (N, obs_size): the root height of each directive window
+    step (absolute, unlike the other positions; 0 where masked). Writing to it edits `obs`."""
+    steps = (obs.shape[1] - PROPRIO_SIZE - OBS_STEP) // OBS_STEP  # the last OBS_STEP numbers are the mask's view
+    start = PROPRIO_SIZE + _OBS_ROOT_VECS.start + 2
+    return obs[:, start:PROPRIO_SIZE + steps * OBS_STEP:OBS_STEP]
+
+
 def proprioception(s: BodyState, out: np.ndarray | None = None) -> np.ndarray:
     """(N, 259) float32: root height, then root 6D orientation, root-relative body positions, body
     6D orientations, body linear and angular velocities, all in the heading frame."""

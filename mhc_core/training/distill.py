@@ -13,6 +13,10 @@ tracker such as checkpoints/clip_teacher.pt) labels the states of fully specifie
 "full", no joints masked: what such a teacher saw) while they are on one of its clips and not down.
 A teacher may map actions to PD targets otherwise than the student (env.actions: a clip teacher
 with actions.velocity_target, say): its label is then the student's action with the same PD targets.
+With `rise_height`, the walking teacher labels a fallen start that is off the ground but not standing
+yet, under a directive that stands, as if the directive asked for the pelvis at rise_height: what
+tasks/get_up_and_stand.fsm.yaml asks of the controller to stand up from the crouch it otherwise
+settles in, distilled so that the plain standing directive gets it up.
 """
 from __future__ import annotations
 
@@ -24,7 +28,9 @@ from torch import nn
 
 from mhc_core.motion.clip import short_name
 from mhc_core.sim.actions import ActionConfig, ActionMap
-from mhc_core.sim.env import EnvConfig, MHCEnv
+from mhc_core.directives.layout import LAYOUT
+from mhc_core.sim.env import GOT_UP_PELVIS, EnvConfig, MHCEnv
+from mhc_core.sim.observations import directive_root_heights
 from mhc_core.training.checkpoint import CheckpointError, load_policy, world_differences
 from mhc_core.training.networks import ActorCritic
 
@@ -38,6 +44,10 @@ class DistillConfig:
     label_teachers: dict[str, str] | None = None
     # checkpoint -> clips: a teacher for the states of "full" episodes on those clips, not down
     clip_teachers: dict[str, tuple[str, ...]] | None = None
+    # m: the root height the walking teacher is shown for a fallen start off the ground but not up
+    # yet, under a directive whose root height stands (given, >= GOT_UP_PELVIS); None: as given
+    rise_height: float | None = None
+    rise_weight: float = 1.0  # the loss weight of those labels (they are ~1% of the samples)
     lr: float = 5e-5
     buffer: int = 32768  # samples kept (DAgger's aggregate, a ring: the oldest go first)
     minibatch: int = 4096
@@ -52,34 +62,42 @@ class DistillConfig:
         for field in ("getup_teacher", "label_teachers", "clip_teachers"):
             if getattr(self, field) and self.walk_teacher is None:
                 raise ValueError(f"distill.{field} needs distill.walk_teacher (which labels the other states)")
+        if self.rise_height is not None and not GOT_UP_PELVIS < self.rise_height < 2.0:
+            raise ValueError(f"distill.rise_height must be in ({GOT_UP_PELVIS}, 2.0) m, got {self.rise_height}")
+        if not self.rise_weight > 0:
+            raise ValueError(f"distill.rise_weight must be positive, got {self.rise_weight}")
         if not 0 < self.minibatch <= self.buffer:
             raise ValueError(f"distill.minibatch must be in (0, buffer={self.buffer}], got {self.minibatch}")
 
 
 class LabelBuffer:
-    """The last `capacity` (observation, teacher action, labelled by the get-up teacher) triples."""
+    """The last `capacity` (observation, teacher action, down, raised) samples: whether the state was
+    down (env.down) and whether its label is for a raised directive (teacher_view)."""
 
     def __init__(self, capacity: int, obs_size: int, n_actions: int):
         self.obs = torch.zeros(capacity, obs_size)
         self.target = torch.zeros(capacity, n_actions)
         self.down = torch.zeros(capacity, dtype=torch.bool)
+        self.raised = torch.zeros(capacity, dtype=torch.bool)
         self.size, self.pos = 0, 0
 
-    def add(self, obs: torch.Tensor, target: torch.Tensor, down: torch.Tensor) -> None:
+    def add(self, obs: torch.Tensor, target: torch.Tensor, down: torch.Tensor, raised: torch.Tensor | None = None) -> None:
         capacity = len(self.obs)
         idx = (self.pos + torch.arange(len(obs))) % capacity
         self.obs[idx], self.target[idx], self.down[idx] = obs, target, down
+        self.raised[idx] = False if raised is None else raised
         self.pos = int((self.pos + len(obs)) % capacity)
         self.size = min(capacity, self.size + len(obs))
 
-    def sample(self, batch: int, generator: torch.Generator) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+    def sample(self, batch: int, generator: torch.Generator) -> tuple[torch.Tensor, ...]:
+        """(observations, targets, down, raised) of `batch` samples drawn with replacement."""
         idx = torch.randint(self.size, (batch,), generator=generator)
-        return self.obs[idx], self.target[idx], self.down[idx]
+        return self.obs[idx], self.target[idx], self.down[idx], self.raised[idx]
 
     def state_dict(self) -> dict:
         n = self.size
         return {"obs": self.obs[:n].clone(), "target": self.target[:n].clone(), "down": self.down[:n].clone(),
-                "pos": self.pos}
+                "raised": self.raised[:n].clone(), "pos": self.pos}
 
     def load_state_dict(self, state: dict) -> None:
         n = len(state["obs"])
@@ -87,6 +105,7 @@ class LabelBuffer:
             raise CheckpointError(f"a label buffer of {n} x {tuple(state['obs'].shape[1:])} does not fit this run's "
                                   f"{len(self.obs)} x {tuple(self.obs.shape[1:])} (distill.buffer changed?)")
         self.obs[:n], self.target[:n], self.down[:n] = state["obs"], state["target"], state["down"]
+        self.raised[:n] = state.get("raised", False)  # a run from before distill.rise_height raised none
         self.size, self.pos = n, int(state["pos"])
 
 
@@ -171,22 +190,48 @@ class Teachers:
         return env.action_map.actions_for(targets, ref_next, mask, dof_vel)
 
 
+_ROOT_Z = LAYOUT.slices["root_z"].start
+
+
+def teacher_view(obs: torch.Tensor, route: np.ndarray, env: MHCEnv, rise_height: float | None) -> torch.Tensor:
+    """The observations the teachers label: the student's, except (rise_height) the rows the walking
+    teacher labels (route 0) of fallen starts off the ground, not up yet (env.rising), under a
+    directive that stands: their window's root heights raised to rise_height."""
+    if rise_height is None:
+        return obs
+    heights = directive_root_heights(obs.numpy())
+    rows = (route == 0) & env.rising & env.mask[:, _ROOT_Z] & (heights[:, 0] >= GOT_UP_PELVIS)
+    if not rows.any():
+        return obs
+    out = obs.clone()
+    view = directive_root_heights(out.numpy())
+    view[rows] = np.maximum(view[rows], rise_height)
+    return out
+
+
 def distill_update(model: ActorCritic, opt: torch.optim.Optimizer, buffer: LabelBuffer, cfg: DistillConfig,
                    generator: torch.Generator) -> dict[str, float]:
     """`cfg.updates` minibatch steps of the actor's mean toward the teachers' (squared error summed
-    over actions). The normaliser stays the student's own: the teachers normalise for themselves.
-    Logs the loss, and apart the loss over the get-up teacher's labels (how far the get-up is learnt)."""
-    total, down_total, down_n = 0.0, 0.0, 0
+    over actions; a raised label weighs cfg.rise_weight). The normaliser stays the student's own:
+    the teachers normalise for themselves. Logs the loss, and apart the loss over the labels of
+    states down (how far the get-up is learnt) and over the raised labels."""
+    total, sums = 0.0, {"down": [0.0, 0], "raised": [0.0, 0]}
     for _ in range(cfg.updates):
-        obs, target, down = buffer.sample(cfg.minibatch, generator)
+        obs, target, down, raised = buffer.sample(cfg.minibatch, generator)
         err = (model.act_mean(obs) - target).pow(2).sum(-1)
-        loss = err.mean()
+        if cfg.rise_weight == 1.0:
+            loss = err.mean()
+        else:
+            w = 1.0 + (cfg.rise_weight - 1.0) * raised.float()
+            loss = (w * err).sum() / w.sum()
         opt.zero_grad(set_to_none=True)
         loss.backward()
         nn.utils.clip_grad_norm_(model.actor.parameters(), cfg.max_grad_norm)
         opt.step()
         total += loss.item()
-        down_total += err.detach()[down].sum().item()
-        down_n += int(down.sum())
-    return {"distill_loss": total / cfg.updates, "distill_loss_down": down_total / down_n if down_n else "",
+        for key, rows in (("down", down), ("raised", raised)):
+            sums[key][0] += err.detach()[rows].sum().item()
+            sums[key][1] += int(rows.sum())
+    return {"distill_loss": total / cfg.updates,
+            **{f"distill_loss_{k}": v / n if n else "" for k, (v, n) in sums.items()},
             "lr": opt.param_groups[0]["lr"]}

@@ -20,7 +20,7 @@ from mhc_core.evaluation.quick import QuickEval
 from mhc_core.sim.env import MHCEnv
 from mhc_core.training.checkpoint import CheckpointError, atomic_save, load_policy, save_policy
 from mhc_core.training.config import TrainConfig
-from mhc_core.training.distill import LabelBuffer, Teachers, distill_update
+from mhc_core.training.distill import LabelBuffer, Teachers, distill_update, teacher_view
 from mhc_core.training.networks import ActorCritic
 from mhc_core.training.ppo import ppo_update
 from mhc_core.training.storage import RolloutStorage
@@ -28,7 +28,8 @@ from mhc_core.training.style import StyleReward
 
 CSV_FIELDS = ("iteration", "samples", "wall_s", "samples_per_s", "reward", "track", "style", "episode_length",
               "fall_rate", "drift_rate", "getup_rate", "approx_kl", "clip_frac", "lr", "value_loss", "eval_success", "eval_mpjpe_mm",
-              "blowups", "distill_loss", "distill_loss_down", "down_frac", "own_teacher_frac")
+              "blowups", "distill_loss", "distill_loss_down", "down_frac", "own_teacher_frac", "raised_frac",
+              "distill_loss_raised")
 
 
 class EpisodeTally:
@@ -269,7 +270,7 @@ class DistillTrainer(Trainer):
         self.buffer.load_state_dict(ck["labels"])
 
     def collect(self) -> dict:
-        env, tally, track, reward, down_steps, own_steps = self.env, EpisodeTally(), [], [], 0, 0
+        env, tally, track, reward, down_steps, own_steps, raised = self.env, EpisodeTally(), [], [], 0, 0, 0
         obs = torch.from_numpy(self.obs)
         for _ in range(self.cfg.ppo.steps_per_env):
             down = env.down  # on the ground, or a fallen start not up yet: the get-up teacher's
@@ -277,7 +278,10 @@ class DistillTrainer(Trainer):
             route = self.teachers.route(down, env.labels, clips)
             down_steps += int(down.sum())
             own_steps += int((route >= 2).sum())
-            self.buffer.add(obs, self.teachers.label(obs, route, env), torch.from_numpy(down))
+            seen = teacher_view(obs, route, env, self.cfg.distill.rise_height)
+            rows = torch.zeros(len(obs), dtype=torch.bool) if seen is obs else (seen != obs).any(1)
+            raised += int(rows.sum())
+            self.buffer.add(obs, self.teachers.label(seen, route, env), torch.from_numpy(down), rows)
             action, _ = self.model.act(obs)
             out = env.step(action.numpy())
             obs = torch.from_numpy(out.obs)
@@ -288,7 +292,9 @@ class DistillTrainer(Trainer):
         return {"reward": float(np.mean(reward)), "track": float(np.mean(track)), "style": "",
                 "down_frac": down_steps / (self.cfg.ppo.steps_per_env * env.n),
                 # labelled by a label or clip teacher (an episode's own), not the walking or get-up one
-                "own_teacher_frac": own_steps / (self.cfg.ppo.steps_per_env * env.n), **tally.row()}
+                "own_teacher_frac": own_steps / (self.cfg.ppo.steps_per_env * env.n),
+                # labelled for a directive raised to distill.rise_height
+                "raised_frac": raised / (self.cfg.ppo.steps_per_env * env.n), **tally.row()}
 
     def update(self) -> dict:
         return distill_update(self.model, self.opt, self.buffer, self.cfg.distill, self.generator)

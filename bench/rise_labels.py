@@ -1,0 +1,73 @@
+"""How far students are from the raised labels (distill.rise_height) in the Stage-1 get-up check's
+states off the ground. One JSON line per student. Not a test.
+
+    python bench/rise_labels.py STUDENT... [--teacher checkpoints/mhc_policy.pt] [--rise-height 0.9] [--n 64]
+
+Each student runs the check's trials (`n` fallen poses, seed 0, the standing joystick for 5 s). At
+each step, over the humanoids off the ground that have not stood yet (env.rising's rule): the mean
+squared distance (summed over actions) of the student's action mean from the teacher's for the
+directive as given (`to_plain`) and for it raised (`to_raised`), and between the two labels
+(`plain_to_raised`). `rising_share`: those humanoid-steps of all; `got_up`: the trials that stood.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+
+import numpy as np
+import torch
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
+
+from mhc_core.directives.builders import joystick  # noqa: E402
+from mhc_core.evaluation.rollout import policy_actions  # noqa: E402
+from mhc_core.executor import MHCExecutor  # noqa: E402
+from mhc_core.sim.env import GOT_UP_PELVIS  # noqa: E402
+from mhc_core.sim.observations import directive_root_heights  # noqa: E402
+from mhc_core.training.checkpoint import load_policy  # noqa: E402
+
+STEPS = 150  # the check's 5 s
+
+
+def distances(student: str, teacher, rise_height: float, n: int) -> dict:
+    ex = MHCExecutor(student, n=n, seed=0)
+    ex.reset_batch(poses=["fallen"] * n, seed=0)
+    ex.execute_batch([joystick(0.0, 0.0, seconds=6)] * n, ex.control_dt)  # the check's first step
+    env, up, sums, count = ex.env, np.zeros(n, bool), np.zeros(3), 0
+    obs = env.observe()
+    for _ in range(STEPS - 1):
+        fallen = env.is_fallen(env.state)
+        up |= ~fallen & (env.state.body_pos[:, 0, 2] > GOT_UP_PELVIS)
+        rising = torch.from_numpy(~fallen & ~up)
+        if rising.any():
+            o = torch.from_numpy(obs[rising.numpy()])
+            raised = o.clone()
+            heights = directive_root_heights(raised.numpy())
+            heights[:] = np.maximum(heights, rise_height)
+            with torch.no_grad():
+                a_s, a_p, a_r = ex.model.act_mean(o), teacher.act_mean(o), teacher.act_mean(raised)
+            sums += [((a - b) ** 2).sum(-1).sum().item() for a, b in ((a_s, a_p), (a_s, a_r), (a_p, a_r))]
+            count += len(o)
+        obs = env.step(policy_actions(ex.model, obs)).obs
+    up |= ~env.is_fallen(env.state) & (env.state.body_pos[:, 0, 2] > GOT_UP_PELVIS)  # the last state
+    mean = sums / max(count, 1)
+    return {"student": student, "rising_share": round(count / (n * STEPS), 3), "got_up": int(up.sum()), "trials": n,
+            "to_plain": round(mean[0], 3), "to_raised": round(mean[1], 3), "plain_to_raised": round(mean[2], 3)}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("students", nargs="+")
+    ap.add_argument("--teacher", default="checkpoints/mhc_policy.pt")
+    ap.add_argument("--rise-height", type=float, default=0.9)
+    ap.add_argument("--n", type=int, default=64)
+    args = ap.parse_args()
+    teacher = load_policy(args.teacher)[0]
+    for s in args.students:
+        print(json.dumps({"teacher": args.teacher, **distances(s, teacher, args.rise_height, args.n)}), flush=True)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,41 @@
+# Curriculum step 42, session 22: step 41 (configs/stage1_distill_rise.yaml) with the raised labels
+# weighing 10 in the loss, again from step 40's snapshot 175. Step 41's raised labels were 1.4% of
+# its samples (raised_frac), and its snapshots got up in 21-28 of 64 (step 40's 175: 27): in the
+# get-up check's states off the ground, its snapshot 150 stayed 0.07 from the plain labels and 0.84
+# from the raised ones (squared distance summed over actions; the two differ by 1.12;
+# python bench/rise_labels.py runs/stage1_distill_rise/snapshots/policy_000150.pt).
+env:
+  n_envs: 128
+  nthread: 2
+  bank_size: 512
+  fallen_init_prob: 0.3
+  rising_start_prob: 0.5
+  getup_grace_steps: 150
+  rewards: {w_upright: 0.3, track_when_down: false}
+  max_path_error: 1.0
+  max_body_error: 1.0
+  actions: {velocity_target: true, residual_scale: 1.0}
+  clips: [WalkForward01, WalkForward02, WalkBackward01, WalkBackward02, WalkLeft01, WalkLeft02, WalkRight01, WalkRight02,
+          RunForward, RunBackward, RunLeft, RunRight, TurnLeft90, TurnLeft180, TurnRight90, TurnRight180,
+          Idle_Ready, Idle_Alert, Idle_Battle, "Idle_Ready(0)", "Idle_Alert(0)", "Idle_Battle(0)", Standoff_Circle,
+          Standoff_Swing, Atk_SlashRight, Atk_SlashLeft, Atk_SlashDown, Atk_SlashUp, Taunt_Roar, Taunt_PoundChest,
+          Taunt_ShieldKnock, Shield_BlockCrouch, Sword_ParryCrouch, Fall_Backward, Fall_Left, Fall_Right]
+  clip_weight_scale: {Atk_SlashRight: 20, Atk_SlashLeft: 20, Atk_SlashDown: 20, Atk_SlashUp: 20, Standoff_Swing: 4,
+                      Taunt_Roar: 20, Taunt_PoundChest: 20, Taunt_ShieldKnock: 20, Fall_Backward: 2, Fall_Left: 2,
+                      Fall_Right: 2}
+  episode:
+    mplus_prob: 0.3
+    one_segment_prob: 0.35
+    joint_mask_prob: 0.15
+    mask_presets: [full, full, full, full, full, full, full, full, root, proprio, proprio_fk, keypoints]
+    joystick: {prob: 0.55, masks: [root, joystick_upper, joystick_sword_arm, joystick_sword_arm],
+               direction_probs: [0.35, 0.45, 0.1, 0.1], crouch_prob: 0.4}
+network: {log_std: -2.9}
+ppo: {steps_per_env: 32}  # the rollout's length; no PPO update runs
+distill: {walk_teacher: checkpoints/mhc_policy.pt,
+          clip_teachers: {checkpoints/clip_teacher.pt: [Atk_SlashRight, Atk_SlashLeft, Atk_SlashDown, Atk_SlashUp,
+                                                        Taunt_Roar, Taunt_PoundChest, Taunt_ShieldKnock, Idle_Ready,
+                                                        Idle_Battle]},
+          rise_height: 0.9, rise_weight: 10, lr: 0.0003, buffer: 131072, minibatch: 4096, updates: 32}
+run: {name: stage1_distill_rise_weight, max_wall_s: 1680, save_every: 10, eval_every: 10, eval_clips: 16, eval_steps: 150,
+      snapshot_every: 25, torch_threads: 2, init_from: runs/stage1_distill_clips_range/snapshots/policy_000175.pt}
