@@ -8,6 +8,8 @@
 # episode mix, with more whole directives ("full" 7 of 13 presets, joint masks 0.3, joystick
 # episodes 0.4) and the slashes and taunts at 10x. The clip teacher labelled 2.5% of the states
 # (own_teacher_frac, 0.2-6.4%): step 35 (stage1_distill_clips_focus.yaml) gives it more.
+# runs/checkpoint_cc83ab4.pt: the checkpoint shipped in sessions 12-21 (`git show
+# cc83ab4:checkpoints/mhc_policy.pt > runs/checkpoint_cc83ab4.pt`).
 env:
   n_envs: 128
   nthread: 2
@@ -33,10 +35,10 @@ env:
                direction_probs: [0.35, 0.45, 0.1, 0.1], crouch_prob: 0.4}
 network: {log_std: -2.9}
 ppo: {steps_per_env: 32}  # the rollout's length; no PPO update runs
-distill: {walk_teacher: checkpoints/mhc_policy.pt,
+distill: {walk_teacher: runs/checkpoint_cc83ab4.pt,
           clip_teachers: {checkpoints/clip_teacher.pt: [Atk_SlashRight, Atk_SlashLeft, Atk_SlashDown, Atk_SlashUp,
                                                         Taunt_Roar, Taunt_PoundChest, Taunt_ShieldKnock, Idle_Ready,
                                                         Idle_Battle]},
           lr: 0.0001, buffer: 65536, minibatch: 4096, updates: 16}
 run: {name: stage1_distill_clips, max_wall_s: 5400, save_every: 10, eval_every: 10, eval_clips: 16, eval_steps: 150,
-      snapshot_every: 25, torch_threads: 2, init_from: checkpoints/mhc_policy.pt}
+      snapshot_every: 25, torch_threads: 2, init_from: runs/checkpoint_cc83ab4.pt}

@@ -3,6 +3,8 @@
 # took the velocity target (step 36) its distillation loss stayed at 0.10-0.14 (0.02-0.03 in the
 # residual steps 34-35), 0.09-0.15 on the states on the ground (0.009 in step 34), and its get-up
 # in 64 trials was 17-26 against the shipped checkpoint's 31: the student underfits its teachers.
+# runs/checkpoint_cc83ab4.pt: the checkpoint shipped in sessions 12-21 (`git show
+# cc83ab4:checkpoints/mhc_policy.pt > runs/checkpoint_cc83ab4.pt`).
 env:
   n_envs: 128
   nthread: 2
@@ -31,7 +33,7 @@ env:
                direction_probs: [0.35, 0.45, 0.1, 0.1], crouch_prob: 0.4}
 network: {log_std: -2.9}
 ppo: {steps_per_env: 32}  # the rollout's length; no PPO update runs
-distill: {walk_teacher: checkpoints/mhc_policy.pt,
+distill: {walk_teacher: runs/checkpoint_cc83ab4.pt,
           clip_teachers: {checkpoints/clip_teacher.pt: [Atk_SlashRight, Atk_SlashLeft, Atk_SlashDown, Atk_SlashUp,
                                                         Taunt_Roar, Taunt_PoundChest, Taunt_ShieldKnock, Idle_Ready,
                                                         Idle_Battle]},

@@ -3,6 +3,8 @@
 # configs/stage1_distill_a2.yaml; 0.25 in steps 35-38), where the Stage-1 walk, turn, stay-up,
 # get-up and backing-up checks are measured: step 37 got up in 17-26 of 64 trials and step 38's
 # snapshot 50 in 19 (the shipped checkpoint: 31). Clip episodes are still 8 in 12 of the rest.
+# runs/checkpoint_cc83ab4.pt: the checkpoint shipped in sessions 12-21 (`git show
+# cc83ab4:checkpoints/mhc_policy.pt > runs/checkpoint_cc83ab4.pt`).
 env:
   n_envs: 128
   nthread: 2
@@ -31,7 +33,7 @@ env:
                direction_probs: [0.35, 0.45, 0.1, 0.1], crouch_prob: 0.4}
 network: {log_std: -2.9}
 ppo: {steps_per_env: 32}  # the rollout's length; no PPO update runs
-distill: {walk_teacher: checkpoints/mhc_policy.pt,
+distill: {walk_teacher: runs/checkpoint_cc83ab4.pt,
           clip_teachers: {checkpoints/clip_teacher.pt: [Atk_SlashRight, Atk_SlashLeft, Atk_SlashDown, Atk_SlashUp,
                                                         Taunt_Roar, Taunt_PoundChest, Taunt_ShieldKnock, Idle_Ready,
                                                         Idle_Battle]},

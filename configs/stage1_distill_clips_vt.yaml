@@ -5,6 +5,8 @@
 # in its own mapping): the student could not act as it did. Under the velocity target the clip
 # teacher's labels are its own actions, a joystick episode's the same as before (no joint angles
 # given: no velocity term), and 1.6% of the shipped checkpoint's labels elsewhere are clipped.
+# runs/checkpoint_cc83ab4.pt: the checkpoint shipped in sessions 12-21 (`git show
+# cc83ab4:checkpoints/mhc_policy.pt > runs/checkpoint_cc83ab4.pt`).
 env:
   n_envs: 128
   nthread: 2
@@ -32,7 +34,7 @@ env:
                direction_probs: [0.35, 0.45, 0.1, 0.1], crouch_prob: 0.4}
 network: {log_std: -2.9}
 ppo: {steps_per_env: 32}  # the rollout's length; no PPO update runs
-distill: {walk_teacher: checkpoints/mhc_policy.pt,
+distill: {walk_teacher: runs/checkpoint_cc83ab4.pt,
           clip_teachers: {checkpoints/clip_teacher.pt: [Atk_SlashRight, Atk_SlashLeft, Atk_SlashDown, Atk_SlashUp,
                                                         Taunt_Roar, Taunt_PoundChest, Taunt_ShieldKnock, Idle_Ready,
                                                         Idle_Battle]},

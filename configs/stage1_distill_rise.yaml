@@ -5,6 +5,8 @@
 # within 5 s (mhc eval stage1), most ending crouched at a pelvis of 0.54-0.61 m; asked for 0.9 m as
 # soon as it is off the ground (mhc fsm run tasks/get_up_and_stand.fsm.yaml --episodes 64 --seed 0
 # --set settle=0) it stood in 61 of 64, 50 of them within 5 s.
+# runs/checkpoint_cc83ab4.pt: the checkpoint shipped in sessions 12-21 (`git show
+# cc83ab4:checkpoints/mhc_policy.pt > runs/checkpoint_cc83ab4.pt`).
 env:
   n_envs: 128
   nthread: 2
@@ -33,7 +35,7 @@ env:
                direction_probs: [0.35, 0.45, 0.1, 0.1], crouch_prob: 0.4}
 network: {log_std: -2.9}
 ppo: {steps_per_env: 32}  # the rollout's length; no PPO update runs
-distill: {walk_teacher: checkpoints/mhc_policy.pt,
+distill: {walk_teacher: runs/checkpoint_cc83ab4.pt,
           clip_teachers: {checkpoints/clip_teacher.pt: [Atk_SlashRight, Atk_SlashLeft, Atk_SlashDown, Atk_SlashUp,
                                                         Taunt_Roar, Taunt_PoundChest, Taunt_ShieldKnock, Idle_Ready,
                                                         Idle_Battle]},

@@ -8,6 +8,8 @@
 # up in 52-55 of 60 episodes on seeds 10-12 against the shipped checkpoint's 55, with the adaptive
 # learning rate at 8.9e-6-1.3e-5 (approx_kl median 0.015, 5-95% 0.012-0.023, against the 0.01 asked);
 # the DAgger step was not run.
+# runs/checkpoint_cc83ab4.pt: the checkpoint shipped in sessions 12-21 (`git show
+# cc83ab4:checkpoints/mhc_policy.pt > runs/checkpoint_cc83ab4.pt`).
 env:
   n_envs: 128
   nthread: 2
@@ -28,4 +30,4 @@ env:
 network: {log_std: -2.9}
 ppo: {steps_per_env: 32, epochs: 5, minibatch: 4096, lr: 0.00002, desired_kl: 0.01, lr_min: 0.000001, lr_max: 0.0001}
 run: {name: stage1_stayup, max_wall_s: 3000, save_every: 10, eval_every: 1000000, eval_clips: 4, eval_steps: 60,
-      snapshot_every: 25, torch_threads: 2, init_from: checkpoints/mhc_policy.pt}
+      snapshot_every: 25, torch_threads: 2, init_from: runs/checkpoint_cc83ab4.pt}

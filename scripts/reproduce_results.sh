@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates every committed result from the shipped checkpoint, in the order the README cites
-# them. Run after `bash scripts/setup.sh`; 8.6 minutes on the 2-core AVX2 EPYC of session 8 (30-40 on
-# the AMX Xeons before, in bf16).
+# them. Run after `bash scripts/setup.sh`; 15.5 minutes on the 2-core AVX2 EPYC in session 22 (8.6
+# in session 8; 30-40 on the AMX Xeons before, in bf16).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export MUJOCO_GL="${MUJOCO_GL:-egl}"
