@@ -290,6 +290,28 @@ def test_a_fallen_start_counts_as_up_again_once_the_pelvis_is_up_in_a_pose_not_d
     env.close()
 
 
+def test_a_fallen_start_may_get_the_standing_joystick_facing_its_pelvis(lib):
+    from mhc_core import rotations as R
+    from mhc_core.sim.env import FALLEN_STAND_LABEL, STANDING
+
+    env = MHCEnv(dataclasses.replace(SMALL, fallen_init_prob=1.0, fallen_stand_prob=1.0), library=lib)
+    env.reset()
+    assert env.labels == [FALLEN_STAND_LABEL] * env.n and env.fallen_start.all()
+    assert (env.mask == STANDING.mask).all()
+    ref = env.reference(0)
+    qpos = env.physics.qpos
+    np.testing.assert_allclose(ref[:, LAYOUT.slices["root_xy"]], qpos[:, :2], atol=1e-5)
+    np.testing.assert_allclose(ref[:, LAYOUT.slices["root_z"]][:, 0], STANDING.values[0, LAYOUT.slices["root_z"]][0])
+    yaw = R.yaw_of_6d(ref[:, LAYOUT.slices["root_rot"]])
+    np.testing.assert_allclose(np.cos(yaw - R.heading(R.from_wxyz(qpos[:, 3:7]))), 1.0, atol=1e-5)
+    assert np.abs(ref[:, LAYOUT.slices["root_linvel"]]).max() == 0.0
+    env.close()
+    plain = MHCEnv(dataclasses.replace(SMALL, fallen_init_prob=1.0), library=lib)
+    plain.reset()
+    assert FALLEN_STAND_LABEL not in plain.labels
+    plain.close()
+
+
 def test_rising_frames_are_the_fall_clips_way_back_up(lib):
     from mhc_core.motion.library import load_library
     from mhc_core.sim.fallen import RISING_PELVIS, rising_frames

@@ -11,8 +11,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from mhc_core import kernels
+from mhc_core import rotations as R
+from mhc_core.directives.builders import joystick
 from mhc_core.directives.directive import Directive, place_rows
-from mhc_core.directives.episodes import ClipDirectives, DirectiveBank, EpisodeConfig
+from mhc_core.directives.episodes import ClipDirectives, DirectiveBank, EpisodeConfig, place
 from mhc_core.directives.layout import LAYOUT, OBS_INDEX
 from mhc_core.motion.library import MotionLibrary, load_library
 from mhc_core.sim.actions import ActionConfig, ActionMap, directive_dof_velocity
@@ -33,6 +35,8 @@ FALL_HEIGHT = {name: (0.3 if name == "head" else 0.15) for name in BODY_NAMES if
 # get-up trials in `mhc eval stage1` end that way. Every frame of the 82 clips that do not fall
 # keeps the head 0.22 m or more above the pelvis.
 HEAD_OVER_PELVIS = 0.1
+STANDING = joystick(0.0, 0.0, seconds=10.0)  # fallen_stand_prob's directive, placed at each start
+FALLEN_STAND_LABEL = "joystick:stand"
 GOT_UP_PELVIS = 0.7  # m: up again after a fallen start, the pelvis above this in a pose not down
 _FALL_IDS = np.array([BODY_INDEX[b] for b in FALL_HEIGHT])
 _FALL_H = np.array(list(FALL_HEIGHT.values()))
@@ -71,6 +75,9 @@ class EnvConfig:
     # Of the fallen starts, the share that start from a fall clip's frame on the way back up
     # (fallen.rising_frames: a reverse curriculum) rather than a dropped pose. Needs fall clips.
     rising_start_prob: float = 0.0
+    # Of the fallen starts, the share whose directive is replaced by the standing joystick facing the
+    # pelvis's heading: what the Stage-1 get-up check and an FSM's idle after a fall ask.
+    fallen_stand_prob: float = 0.0
     getup_grace_steps: int = 90  # after a fallen start, falls do not terminate for this long
     max_fallen_steps: int = 10  # consecutive fallen steps before termination
     terminate_on_fall: bool = True
@@ -259,9 +266,19 @@ class MHCEnv:
                 qpos[k], qvel[k] = pool.sample(self.rng, start.qpos0[:2])
                 self.grace[i] = self.cfg.getup_grace_steps
                 self.fallen_start[i] = True
+                if self.cfg.fallen_stand_prob > 0 and self.rng.random() < self.cfg.fallen_stand_prob:
+                    self._stand_still(i, qpos[k])
         self._start_at(ids, qpos, qvel)
         self.episode_return[ids] = 0
         self._place_rows(self.t + self._lookahead)
+
+    def _stand_still(self, i: int, qpos: np.ndarray) -> None:
+        """Humanoid i's directive becomes the standing joystick, facing the heading of its pelvis in
+        `qpos` (its start) and holding where it lies."""
+        yaw = float(R.heading(R.from_wxyz(qpos[3:7])))
+        d = place(STANDING, yaw, qpos[:2])
+        self._write_directive(i, d.values, d.mask, FALLEN_STAND_LABEL)
+        self.segments[i] = ((FALLEN_STAND_LABEL, 0),)
 
     def _place_rows(self, upto: np.ndarray) -> None:
         """Place every lazily drawn episode's rows up to (not including) upto[i]."""

@@ -26,9 +26,9 @@ import numpy as np
 import torch
 from torch import nn
 
+from mhc_core.directives.layout import LAYOUT
 from mhc_core.motion.clip import short_name
 from mhc_core.sim.actions import ActionConfig, ActionMap
-from mhc_core.directives.layout import LAYOUT
 from mhc_core.sim.env import GOT_UP_PELVIS, EnvConfig, MHCEnv
 from mhc_core.sim.observations import directive_root_heights
 from mhc_core.training.checkpoint import CheckpointError, load_policy, world_differences
