@@ -5,9 +5,9 @@ states off the ground. One JSON line per student. Not a test.
 
 Each student runs the check's trials (`n` fallen poses, seed 0, the standing joystick for 5 s). At
 each step, over the humanoids off the ground that have not stood yet (env.rising's rule): the mean
-squared distance (summed over actions) of the student's action mean from the teacher's for the
-directive as given (`to_plain`) and for it raised (`to_raised`), and between the two labels
-(`plain_to_raised`). `rising_share`: those humanoid-steps of all; `got_up`: the trials that stood.
+squared distance (summed over actions) of the student's action mean from the teacher's label for
+the directive as given (`to_plain`) and for it raised (`to_raised`), and between the two labels
+(`plain_to_raised`); labels in the student's action mapping, as DAgger translates them. `rising_share`: those humanoid-steps of all; `got_up`: the trials that stood.
 """
 from __future__ import annotations
 
@@ -26,30 +26,34 @@ from mhc_core.evaluation.rollout import policy_actions  # noqa: E402
 from mhc_core.executor import MHCExecutor  # noqa: E402
 from mhc_core.sim.env import GOT_UP_PELVIS  # noqa: E402
 from mhc_core.sim.observations import directive_root_heights  # noqa: E402
-from mhc_core.training.checkpoint import load_policy  # noqa: E402
+from mhc_core.training.distill import DistillConfig, Teachers  # noqa: E402
 
 STEPS = 150  # the check's 5 s
 
 
-def distances(student: str, teacher, rise_height: float, n: int) -> dict:
+def distances(student: str, teacher: str, rise_height: float, n: int) -> dict:
     ex = MHCExecutor(student, n=n, seed=0)
+    env = ex.env
+    # the teacher's labels in the student's action mapping, as DAgger gives them
+    teachers, route = Teachers(DistillConfig(walk_teacher=teacher), env.cfg), np.zeros(n, np.int64)
     ex.reset_batch(poses=["fallen"] * n, seed=0)
     ex.execute_batch([joystick(0.0, 0.0, seconds=6)] * n, ex.control_dt)  # the check's first step
-    env, up, sums, count = ex.env, np.zeros(n, bool), np.zeros(3), 0
+    up, sums, count = np.zeros(n, bool), np.zeros(3), 0
     obs = env.observe()
     for _ in range(STEPS - 1):
         fallen = env.is_fallen(env.state)
         up |= ~fallen & (env.state.body_pos[:, 0, 2] > GOT_UP_PELVIS)
         rising = torch.from_numpy(~fallen & ~up)
         if rising.any():
-            o = torch.from_numpy(obs[rising.numpy()])
+            o = torch.from_numpy(obs)
             raised = o.clone()
             heights = directive_root_heights(raised.numpy())
             heights[:] = np.maximum(heights, rise_height)
             with torch.no_grad():
-                a_s, a_p, a_r = ex.model.act_mean(o), teacher.act_mean(o), teacher.act_mean(raised)
+                a_s = ex.model.act_mean(o)[rising]
+            a_p, a_r = teachers.label(o, route, env)[rising], teachers.label(raised, route, env)[rising]
             sums += [((a - b) ** 2).sum(-1).sum().item() for a, b in ((a_s, a_p), (a_s, a_r), (a_p, a_r))]
-            count += len(o)
+            count += int(rising.sum())
         obs = env.step(policy_actions(ex.model, obs)).obs
     up |= ~env.is_fallen(env.state) & (env.state.body_pos[:, 0, 2] > GOT_UP_PELVIS)  # the last state
     mean = sums / max(count, 1)
@@ -64,9 +68,8 @@ def main() -> None:
     ap.add_argument("--rise-height", type=float, default=0.9)
     ap.add_argument("--n", type=int, default=64)
     args = ap.parse_args()
-    teacher = load_policy(args.teacher)[0]
     for s in args.students:
-        print(json.dumps({"teacher": args.teacher, **distances(s, teacher, args.rise_height, args.n)}), flush=True)
+        print(json.dumps({"teacher": args.teacher, **distances(s, args.teacher, args.rise_height, args.n)}), flush=True)
 
 
 if __name__ == "__main__":
