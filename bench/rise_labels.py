@@ -7,7 +7,8 @@ Each student runs the check's trials (`n` fallen poses, seed 0, the standing joy
 each step, over the humanoids off the ground that have not stood yet (env.rising's rule): the mean
 squared distance (summed over actions) of the student's action mean from the teacher's label for
 the directive as given (`to_plain`) and for it raised (`to_raised`), and between the two labels
-(`plain_to_raised`); labels in the student's action mapping, as DAgger translates them. `rising_share`: those humanoid-steps of all; `got_up`: the trials that stood.
+(`plain_to_raised`); labels in the student's action mapping, as DAgger translates them.
+`rising_share`: those humanoid-steps of all; `got_up`: the trials that stood.
 """
 from __future__ import annotations
 
@@ -24,9 +25,8 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 from mhc_core.directives.builders import joystick  # noqa: E402
 from mhc_core.evaluation.rollout import policy_actions  # noqa: E402
 from mhc_core.executor import MHCExecutor  # noqa: E402
-from mhc_core.sim.env import GOT_UP_PELVIS  # noqa: E402
-from mhc_core.sim.observations import directive_root_heights  # noqa: E402
-from mhc_core.training.distill import DistillConfig, Teachers  # noqa: E402
+from mhc_core.sim.env import up_again  # noqa: E402
+from mhc_core.training.distill import DistillConfig, Teachers, raise_root_heights  # noqa: E402
 
 STEPS = 150  # the check's 5 s
 
@@ -42,20 +42,18 @@ def distances(student: str, teacher: str, rise_height: float, n: int) -> dict:
     obs = env.observe()
     for _ in range(STEPS - 1):
         fallen = env.is_fallen(env.state)
-        up |= ~fallen & (env.state.body_pos[:, 0, 2] > GOT_UP_PELVIS)
+        up |= up_again(env.state.body_pos, fallen)
         rising = torch.from_numpy(~fallen & ~up)
         if rising.any():
             o = torch.from_numpy(obs)
-            raised = o.clone()
-            heights = directive_root_heights(raised.numpy())
-            heights[:] = np.maximum(heights, rise_height)
+            raised, _ = raise_root_heights(o, np.ones(n, bool), rise_height)
             with torch.no_grad():
                 a_s = ex.model.act_mean(o)[rising]
             a_p, a_r = teachers.label(o, route, env)[rising], teachers.label(raised, route, env)[rising]
             sums += [((a - b) ** 2).sum(-1).sum().item() for a, b in ((a_s, a_p), (a_s, a_r), (a_p, a_r))]
             count += int(rising.sum())
         obs = env.step(policy_actions(ex.model, obs)).obs
-    up |= ~env.is_fallen(env.state) & (env.state.body_pos[:, 0, 2] > GOT_UP_PELVIS)  # the last state
+    up |= up_again(env.state.body_pos, env.is_fallen(env.state))  # the last state
     mean = sums / max(count, 1)
     return {"student": student, "rising_share": round(count / (n * STEPS), 3), "got_up": int(up.sum()), "trials": n,
             "to_plain": round(mean[0], 3), "to_raised": round(mean[1], 3), "plain_to_raised": round(mean[2], 3)}

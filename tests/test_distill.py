@@ -84,11 +84,15 @@ def test_the_walking_teacher_sees_a_rising_start_under_a_standing_directive_aske
     mask[4, LAYOUT.slices["root_z"]] = False  # no height given: not raised
     env = types.SimpleNamespace(rising=np.array([True, True, False, True, True]), mask=mask)
     route = np.array([0, 2, 0, 0, 0])  # row 1 has its own teacher
-    seen = teacher_view(obs, route, env, rise_height=0.9)
+    seen, rows = teacher_view(obs, route, env, rise_height=0.9)
+    assert rows.tolist() == [True, False, False, False, False]
     raised = directive_root_heights(seen.numpy())
     assert np.allclose(raised[0], 0.9) and torch.equal(seen[0, :PROPRIO_SIZE], obs[0, :PROPRIO_SIZE])
     assert torch.equal(seen[1:], obs[1:])
-    assert teacher_view(obs, route, env, rise_height=None) is obs
+    plain, none = teacher_view(obs, route, env, rise_height=None)
+    assert plain is obs and not none.any()
+    again, unchanged = teacher_view(seen, route, env, rise_height=0.9)  # already asking that much
+    assert again is seen and not unchanged.any()
     with pytest.raises(ValueError, match="rise_height"):
         DistillConfig(walk_teacher="w.pt", rise_height=0.5)
 

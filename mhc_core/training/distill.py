@@ -193,20 +193,28 @@ class Teachers:
 _ROOT_Z = LAYOUT.slices["root_z"].start
 
 
-def teacher_view(obs: torch.Tensor, route: np.ndarray, env: MHCEnv, rise_height: float | None) -> torch.Tensor:
-    """The observations the teachers label: the student's, except (rise_height) the rows the walking
-    teacher labels (route 0) of fallen starts off the ground, not up yet (env.rising), under a
-    directive that stands: their window's root heights raised to rise_height."""
-    if rise_height is None:
-        return obs
-    heights = directive_root_heights(obs.numpy())
-    rows = (route == 0) & env.rising & env.mask[:, _ROOT_Z] & (heights[:, 0] >= GOT_UP_PELVIS)
-    if not rows.any():
-        return obs
+def raise_root_heights(obs: torch.Tensor, rows: np.ndarray, height: float) -> tuple[torch.Tensor, np.ndarray]:
+    """Observation rows `obs` with the directive window's root heights of rows `rows` raised to at
+    least `height` (a copy where any changes), and the rows that changed."""
+    height = np.float32(height)
+    changed = rows & (directive_root_heights(obs.numpy()) < height).any(1)
+    if not changed.any():
+        return obs, changed
     out = obs.clone()
     view = directive_root_heights(out.numpy())
-    view[rows] = np.maximum(view[rows], rise_height)
-    return out
+    view[changed] = np.maximum(view[changed], height)
+    return out, changed
+
+
+def teacher_view(obs: torch.Tensor, route: np.ndarray, env: MHCEnv,
+                 rise_height: float | None) -> tuple[torch.Tensor, np.ndarray]:
+    """The observations the teachers label, and the rows raised: the student's, except (rise_height)
+    the rows the walking teacher labels (route 0) of fallen starts off the ground, not up yet
+    (env.rising), under a directive that stands: their window's root heights raised to rise_height."""
+    if rise_height is None:
+        return obs, np.zeros(len(obs), bool)
+    stands = directive_root_heights(obs.numpy())[:, 0] >= GOT_UP_PELVIS
+    return raise_root_heights(obs, (route == 0) & env.rising & env.mask[:, _ROOT_Z] & stands, rise_height)
 
 
 def distill_update(model: ActorCritic, opt: torch.optim.Optimizer, buffer: LabelBuffer, cfg: DistillConfig,
