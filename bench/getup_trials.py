@@ -1,11 +1,12 @@
 """Get-up trials from fallen poses, more of them than `mhc eval stage1` runs. One JSON line per
 checkpoint. Not a test.
 
-    python bench/getup_trials.py checkpoints/mhc_policy.pt runs/stage1_getup/policy.pt --seeds 0,1,2,3 --n 16
+    python bench/getup_trials.py checkpoints/mhc_policy.pt runs/stage1_getup/policy.pt --seeds 0,1,2,3 --n 16 [--seconds 10]
 
 Each seed draws `n` fallen poses and runs `mhc eval stage1`'s get-up check on them (a standing
-joystick directive for 5 s; up: the pelvis above 0.7 m in a pose that is not down, at some step).
-`got_up` counts those; `ended_up` counts the trials whose last pose is not down (env.fallen_poses;
+joystick directive for 5 s, or `seconds`; up: the pelvis above 0.7 m in a pose that is not down, at
+some step). `got_up` counts those, `up_by_s` those up by each whole second (a slow get-up and one
+stuck in a crouch differ there); `ended_up` counts the trials whose last pose is not down (env.fallen_poses;
 until session 10 it asked only for the head env.HEAD_OVER_PELVIS above the pelvis, which a humanoid
 folded over on feet, sword and shield does not have).
 """
@@ -27,12 +28,15 @@ def main() -> None:
     ap.add_argument("checkpoints", nargs="+")
     ap.add_argument("--seeds", default="0,1,2,3")
     ap.add_argument("--n", type=int, default=16, help="trials per seed")
+    ap.add_argument("--seconds", type=float, default=5.0, help="the trial's length (the check's: 5 s)")
     args = ap.parse_args()
     seeds = [int(s) for s in args.seeds.split(",")]
     for ck in args.checkpoints:
-        cases = [c for s in seeds for c in _getup(MHCExecutor(ck, n=args.n, seed=s), s)["cases"]]
-        print(json.dumps({"checkpoint": ck, "trials": len(cases), "got_up": sum(c["got_up"] for c in cases),
-                          "ended_up": sum(c["ended_up"] for c in cases)}), flush=True)
+        cases = [c for s in seeds for c in _getup(MHCExecutor(ck, n=args.n, seed=s), s, args.seconds)["cases"]]
+        first = [c["first_up_s"] for c in cases if c["got_up"]]
+        up_by = {k: sum(t <= k for t in first) for k in range(1, int(args.seconds) + 1)}
+        print(json.dumps({"checkpoint": ck, "trials": len(cases), "seconds": args.seconds, "got_up": len(first),
+                          "up_by_s": up_by, "ended_up": sum(c["ended_up"] for c in cases)}), flush=True)
 
 
 if __name__ == "__main__":

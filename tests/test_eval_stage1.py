@@ -45,3 +45,16 @@ def test_the_stay_up_check_names_each_fall_once_with_its_commands():
         assert 0 <= f["command"] < 10 and 0 <= f["at"][0] <= 1.5
         assert (f["before"] is None) == (f["command"] == 0)
         assert f["before"] is None or abs(f["before"][1]) <= 3.15
+
+
+def test_the_getup_check_times_each_trials_first_stand():
+    from mhc_core.evaluation.stage1 import _getup
+    from mhc_core.executor import MHCExecutor
+    ex = MHCExecutor(n=4, seed=0)
+    result = _getup(ex, seed=0, seconds=2.0)
+    assert result["seconds"] == 2.0 and len(ex.trajectories[0].qpos) == 61  # 2 s at 30 Hz, and the start
+    for case in result["cases"]:
+        assert (case["first_up_s"] is None) == (not case["got_up"])
+        if case["got_up"]:
+            assert 0.0 < case["first_up_s"] <= 2.0  # every trial starts down
+    assert result["got_up_rate"] == sum(c["got_up"] for c in result["cases"]) / 4

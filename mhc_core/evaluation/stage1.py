@@ -175,21 +175,23 @@ def _backward_upper(clips=BACKWARD_UPPER_CLIPS, heights=(STAND_HEIGHT, 0.55), sp
             "fall_rate": float(fell.mean())}
 
 
-def _getup(ex: MHCExecutor, seed: int) -> dict:
+def _getup(ex: MHCExecutor, seed: int, seconds: float = 5.0) -> dict:
     """Up: the pelvis above 0.7 m in a pose that is not down (env.fallen_poses: the head above
-    the pelvis, nothing but the feet and props on the ground) at some step within 5 s. Each case
-    also says whether the last pose is not down (`ended_up`): a humanoid up for a moment and down
-    again got up by the first rule alone."""
+    the pelvis, nothing but the feet and props on the ground) at some step within `seconds` (the
+    check's 5 s). Each case also says when it first was up (`first_up_s`, None if never) and
+    whether the last pose is not down (`ended_up`): a humanoid up for a moment and down again got
+    up by the first rule alone."""
     ex.reset_batch(poses=["fallen"] * ex.n, seed=seed)
-    ex.execute_batch([joystick(0.0, 0.0, seconds=6)] * ex.n, 5.0)
-    up, cases = [], []
+    ex.execute_batch([joystick(0.0, 0.0, seconds=seconds + 1)] * ex.n, seconds)
+    cases = []
     for t in ex.trajectories:
         body = _body_positions(ex, np.array(t.qpos))
-        up.append(bool(up_again(body, fallen_poses(body)).any()))
+        up = up_again(body, fallen_poses(body))
         # where it ended: a pelvis at standing height with the head below it is folded over
-        cases.append({"got_up": up[-1], "ended_up": bool(~fallen_poses(body[-1])), "end_pelvis_m": float(body[-1, 0, 2]),
+        cases.append({"got_up": bool(up.any()), "first_up_s": float(np.argmax(up) * ex.control_dt) if up.any() else None,
+                      "ended_up": bool(~fallen_poses(body[-1])), "end_pelvis_m": float(body[-1, 0, 2]),
                       "end_head_over_pelvis_m": float(body[-1, BODY_INDEX["head"], 2] - body[-1, 0, 2])})
-    return {"episodes": ex.n, "got_up_rate": float(np.mean(up)),
+    return {"episodes": ex.n, "seconds": seconds, "got_up_rate": float(np.mean([c["got_up"] for c in cases])),
             "ended_up_rate": float(np.mean([c["ended_up"] for c in cases])), "cases": cases}
 
 
