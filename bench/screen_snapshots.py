@@ -6,7 +6,8 @@ line per snapshot. Not a test.
     python bench/screen_snapshots.py runs/NAME/snapshots [--every 25] [--first 0] [--last N] [--a1-episodes 20]
 
 Per snapshot: velocity error (m/s), stay-up of 20, clips passed of 7 (which), get-up of 64 (5 s
-under the standing joystick), and A1's successes of `--a1-episodes` (seeds 0...; goals 5-10 m).
+under the standing joystick), issue 4's walking test (`walk_5s_m`: the root's advance in 5 s at
+0.6 m/s from Idle_Ready; the shipped checkpoint's test needs > 2.5 m), and A1's successes of `--a1-episodes` (seeds 0...; goals 5-10 m).
 A candidate worth the full re-runs a shipped checkpoint needs (README: FSM, planning) holds all.
 """
 from __future__ import annotations
@@ -22,7 +23,7 @@ from pathlib import Path
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 
 from bench.clip_check_snapshots import snapshot_iterations  # noqa: E402
-from mhc_core.evaluation.stage1 import stage1_checks  # noqa: E402
+from mhc_core.evaluation.stage1 import stage1_checks, walk_forward  # noqa: E402
 from mhc_core.paths import REPO_ROOT  # noqa: E402
 
 A1 = REPO_ROOT / "tasks" / "a1_slash_walk_fall.fsm.yaml"
@@ -44,6 +45,7 @@ def screen(checkpoint: Path, a1_episodes: int) -> dict:
             "stay_up_of_20": round(r["stay_up_20s"]["stay_up_rate"] * 20),
             "clips_of_7": sum(c["success"] for c in clips), "clips_passed": [c["clip"] for c in clips if c["success"]],
             "getup_of_64": round(r["getup"]["got_up_rate"] * r["getup"]["episodes"]),
+            "walk_5s_m": round(walk_forward(str(checkpoint))["advance_m"], 2),
             f"a1_of_{a1_episodes}": a1_successes(checkpoint, a1_episodes) if a1_episodes else None}
 
 

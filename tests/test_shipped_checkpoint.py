@@ -32,16 +32,12 @@ def test_shipped_checkpoint_stands_for_10s_under_idle():
 def test_shipped_checkpoint_walks_forward_under_a_joystick():
     """Issue 4's Stage-1 test: the root advances > 2.5 m in 5 s at a 0.6 m/s command (the shipped
     checkpoint covers 2.77 m of the 3.0 m; `mhc eval stage1` has the full picture)."""
-    from mhc_core.directives.builders import joystick
+    from mhc_core.evaluation.stage1 import walk_forward
 
-    ex = MHCExecutor(n=1, seed=0)
-    ex.reset(pose="Idle_Ready")
-    r = ex.execute(joystick(0.6, 0.0, seconds=6.0), 5.0)
-    assert not r.state.fallen
-    root = ex.trajectories[0].root
-    assert root[-1, 0] - root[0, 0] > 2.5  # forward (heading 0 is +x)
-    assert abs(root[-1, 1] - root[0, 1]) < 0.5
-    ex.close()
+    r = walk_forward(speed=0.6, seconds=5.0)
+    assert not r["fell"]
+    assert r["advance_m"] > 2.5  # forward (heading 0 is +x)
+    assert abs(r["sideways_m"]) < 0.5
 
 
 def test_backward_upper_diagnostic_measures_travel_along_the_command():

@@ -175,6 +175,18 @@ def _backward_upper(clips=BACKWARD_UPPER_CLIPS, heights=(STAND_HEIGHT, 0.55), sp
             "fall_rate": float(fell.mean())}
 
 
+def walk_forward(checkpoint=None, speed: float = 0.6, seconds: float = 5.0) -> dict:
+    """Issue 4's walking test (tests/test_shipped_checkpoint.py: the root advances > 2.5 m in 5 s
+    at 0.6 m/s): from Idle_Ready under a joystick along +x, the root's travel along and across it."""
+    ex = MHCExecutor(checkpoint, n=1, seed=0)
+    ex.reset(pose="Idle_Ready")
+    r = ex.execute(joystick(speed, 0.0, seconds=seconds + 1), seconds)
+    root = ex.trajectories[0].root
+    ex.close()
+    return {"advance_m": float(root[-1, 0] - root[0, 0]), "sideways_m": float(root[-1, 1] - root[0, 1]),
+            "fell": bool(r.state.fallen)}
+
+
 def _getup(ex: MHCExecutor, seed: int, seconds: float = 5.0) -> dict:
     """Up: the pelvis above 0.7 m in a pose that is not down (env.fallen_poses: the head above
     the pelvis, nothing but the feet and props on the ground) at some step within `seconds` (the
