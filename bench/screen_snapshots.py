@@ -7,7 +7,8 @@ line per snapshot. Not a test.
 
 Per snapshot: velocity error (m/s), stay-up of 20, clips passed of 7 (which), get-up of 64 (5 s
 under the standing joystick), issue 4's walking test (`walk_5s_m`: the root's advance in 5 s at
-0.6 m/s from Idle_Ready; the shipped checkpoint's test needs > 2.5 m), and A1's successes of `--a1-episodes` (seeds 0...; goals 5-10 m).
+0.6 m/s from Idle_Ready; the shipped checkpoint's test needs > 2.5 m), and A1's successes of
+`--a1-episodes` (seeds 0...; goals 5-10 m).
 A candidate worth the full re-runs a shipped checkpoint needs (README: FSM, planning) holds all.
 """
 from __future__ import annotations
