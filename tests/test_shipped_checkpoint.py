@@ -31,7 +31,7 @@ def test_shipped_checkpoint_stands_for_10s_under_idle():
 
 def test_shipped_checkpoint_walks_forward_under_a_joystick():
     """Issue 4's Stage-1 test: the root advances > 2.5 m in 5 s at a 0.6 m/s command (the shipped
-    checkpoint of session 23 covers 2.78 m of the 3.0 m; `mhc eval stage1` has the full picture)."""
+    checkpoint of session 24 covers 2.60 m of the 3.0 m; `mhc eval stage1` has the full picture)."""
     from mhc_core.evaluation.stage1 import walk_forward
 
     r = walk_forward(speed=0.6, seconds=5.0)
@@ -55,19 +55,25 @@ def test_backward_upper_diagnostic_measures_travel_along_the_command():
     assert _backward_upper(clips=(None, "Atk_SlashDown"), heights=(0.73,), seconds=2.0, settle=1.0) == r
 
 
-def test_the_committed_clip_teacher_tracks_a_slash_and_a_taunt_whole():
-    """checkpoints/clip_teacher.pt (curriculum step 33's snapshot 350, a full-directive teacher with
-    actions.velocity_target, not the shipped controller): the Stage-1 clip check's rollout passes the
-    paper's failed-frame rule on Atk_SlashRight and Taunt_PoundChest (104 and 97 mm, session 19)."""
+@pytest.mark.parametrize("teacher, clips", [
+    # curriculum step 33's snapshot 350 (104 and 97 mm, session 19)
+    ("clip_teacher.pt", ("Atk_SlashRight", "Taunt_PoundChest")),
+    # step 46's snapshot 75, the clip teacher continued with the taunts weighted up (117 and 154 mm,
+    # session 23): what labels them in the shipped checkpoint's DAgger (configs/stage1_distill_taunts.yaml)
+    ("clip_teacher_taunts.pt", ("Taunt_Roar", "Atk_SlashDown")),
+])
+def test_the_committed_clip_teachers_track_their_clips_whole(teacher, clips):
+    """The full-directive clip teachers (actions.velocity_target, not the shipped controller): the
+    Stage-1 clip check's rollout passes the paper's failed-frame rule on the named clips."""
     from mhc_core.evaluation.metrics import episode_metrics
     from mhc_core.evaluation.stage1 import track_clip
     from mhc_core.paths import REPO_ROOT
 
-    path = REPO_ROOT / "checkpoints" / "clip_teacher.pt"
+    path = REPO_ROOT / "checkpoints" / teacher
     assert path.stat().st_size < 20 * 2**20
     ex = MHCExecutor(str(path), n=1, seed=0)
     assert ex.env.cfg.actions.velocity_target
-    for name in ("Atk_SlashRight", "Taunt_PoundChest"):
+    for name in clips:
         body, g = track_clip(ex, name)
         m = episode_metrics(body, g, ex.control_dt)
         assert m.success and m.mpjpe_mm < 200, (name, m)
