@@ -20,10 +20,9 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 
 from mhc_core.directives.builders import clip  # noqa: E402
-from mhc_core.directives.layout import LAYOUT  # noqa: E402
 from mhc_core.evaluation.metrics import episode_metrics  # noqa: E402
 from mhc_core.evaluation.rollout import policy_actions  # noqa: E402
-from mhc_core.evaluation.stage1 import CLIPS  # noqa: E402
+from mhc_core.evaluation.stage1 import CLIPS, clip_reference  # noqa: E402
 from mhc_core.executor import MHCExecutor  # noqa: E402
 
 
@@ -44,7 +43,7 @@ def noisy_track(ex: MHCExecutor, name: str, sigma: float, rng: np.random.Generat
         body.append(env.state.body_pos[0].copy())
         if out.terminated[0] or out.truncated[0]:
             break
-    ref = env.values[0, : env.length[0], LAYOUT.slices["global_pos"]].reshape(-1, 17, 3)
+    ref = clip_reference(ex)
     n = min(len(body), len(ref) - 1)
     return np.array(body[:n]), ref[1:n + 1]
 

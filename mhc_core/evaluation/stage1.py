@@ -108,12 +108,16 @@ def track_clip(ex: MHCExecutor, name: str) -> tuple[np.ndarray, np.ndarray]:
     ex.reset_batch(poses=[f"{name}@0"] * ex.n)
     d = clip(name)
     ex.execute_batch([d] * ex.n, d.duration)
-    ref = ex.env.values[0, : ex.env.length[0], :]
-    g = ref[:, LAYOUT.slices["global_pos"]].reshape(-1, 17, 3)
+    g = clip_reference(ex)
     body = _body_positions(ex, np.array([q for q in ex.trajectories[0].qpos]))
     # body[k] is the state after k steps, which the env compares with directive row k
     n = min(len(g), len(body))
     return body[1:n], g[1:n]
+
+
+def clip_reference(ex: MHCExecutor) -> np.ndarray:
+    """(T, 17, 3) the global body positions of humanoid 0's directive as its env placed it."""
+    return ex.env.values[0, : ex.env.length[0], LAYOUT.slices["global_pos"]].reshape(-1, 17, 3)
 
 
 def clip_check(ex: MHCExecutor) -> dict:
