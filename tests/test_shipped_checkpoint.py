@@ -31,7 +31,7 @@ def test_shipped_checkpoint_stands_for_10s_under_idle():
 
 def test_shipped_checkpoint_walks_forward_under_a_joystick():
     """Issue 4's Stage-1 test: the root advances > 2.5 m in 5 s at a 0.6 m/s command (the shipped
-    checkpoint of session 24 covers 2.60 m of the 3.0 m; `mhc eval stage1` has the full picture)."""
+    checkpoint of session 25 covers 2.68 m of the 3.0 m; `mhc eval stage1` has the full picture)."""
     from mhc_core.evaluation.stage1 import walk_forward
 
     r = walk_forward(speed=0.6, seconds=5.0)
@@ -61,6 +61,11 @@ def test_backward_upper_diagnostic_measures_travel_along_the_command():
     # step 46's snapshot 75, the clip teacher continued with the taunts weighted up (117 and 154 mm,
     # session 23): what labels them in the shipped checkpoint's DAgger (configs/stage1_distill_taunts.yaml)
     ("clip_teacher_taunts.pt", ("Taunt_Roar", "Atk_SlashDown")),
+    # PPO on one clip from those two (configs/stage1_roar_teacher.yaml's snapshot 400, 87 mm;
+    # configs/stage1_slashleft_teacher.yaml's snapshot 300, 103 mm; session 25): each passes its clip in
+    # 17 of 17 rollouts with noise on the action means (bench/clip_noise.py)
+    ("clip_teacher_roar.pt", ("Taunt_Roar",)),
+    ("clip_teacher_slashleft.pt", ("Atk_SlashLeft",)),
 ])
 def test_the_committed_clip_teachers_track_their_clips_whole(teacher, clips):
     """The full-directive clip teachers (actions.velocity_target, not the shipped controller): the
