@@ -66,6 +66,8 @@ def test_backward_upper_diagnostic_measures_travel_along_the_command():
     # 17 of 17 rollouts with noise on the action means (bench/clip_noise.py)
     ("clip_teacher_roar.pt", ("Taunt_Roar",)),
     ("clip_teacher_slashleft.pt", ("Atk_SlashLeft",)),
+    # configs/stage1_slashdown_teacher.yaml's snapshot 400 (96 mm; 17 of 17 noisy rollouts, session 25)
+    ("clip_teacher_slashdown.pt", ("Atk_SlashDown",)),
 ])
 def test_the_committed_clip_teachers_track_their_clips_whole(teacher, clips):
     """The full-directive clip teachers (actions.velocity_target, not the shipped controller): the
