@@ -1,8 +1,14 @@
 """Configuration is data: nested frozen dataclasses, read from YAML with errors that name the
-file, line and field."""
+file, line and field.
+
+A config file may start from another: a top-level `extends: other.yaml` (a path relative to the
+file) takes that file's settings, and the file's own keys change them. Mappings merge key by key;
+anything else (a list, a number, a string) replaces the base's value.
+"""
 from __future__ import annotations
 
 import dataclasses
+import io
 import types
 import typing
 from pathlib import Path
@@ -14,12 +20,16 @@ class ConfigError(ValueError):
     pass
 
 
-def _line_of(node: yaml.Node | None, key: str) -> int | None:
+EXTENDS = "extends"
+
+
+def _location(node: yaml.Node | None, key: str, where: str) -> str:
+    """'file:line' of `key` in mapping `node` (the file it was read from: a base config's own), else `where`."""
     if isinstance(node, yaml.MappingNode):
         for k, _ in node.value:
             if k.value == key:
-                return k.start_mark.line + 1
-    return None
+                return f"{k.start_mark.name}:{k.start_mark.line + 1}"
+    return where
 
 
 def _child(node, key):
@@ -41,8 +51,7 @@ def build(cls, data: dict, where: str = "<config>", node: yaml.Node | None = Non
     kwargs = {}
     for key, value in data.items():
         field_path = f"{prefix}.{key}" if prefix else key
-        line = _line_of(node, key)
-        loc = f"{where}:{line}" if line else where
+        loc = _location(node, key, where)
         if key not in names:
             raise ConfigError(f"{loc}: unknown field '{field_path}'; known fields: {sorted(names)}")
         typ = hints[key]
@@ -98,11 +107,13 @@ def _coerce(typ, value):
     return value
 
 
-def load(cls, path: str | Path):
-    path = Path(path)
+def _read(path: Path) -> tuple[object, yaml.Node | None]:
+    """(data, node) of one YAML file; the node's marks carry the file's name."""
     try:
         text = path.read_text()
-        node = yaml.compose(text)
+        stream = io.StringIO(text)
+        stream.name = str(path)
+        node = yaml.compose(stream)
         data = yaml.safe_load(text)
     except FileNotFoundError:
         raise ConfigError(f"{path}: no such config file") from None
@@ -110,6 +121,51 @@ def load(cls, path: str | Path):
         mark = getattr(exc, "problem_mark", None)
         loc = f"{path}:{mark.line + 1}:{mark.column + 1}" if mark else str(path)
         raise ConfigError(f"{loc}: malformed YAML: {getattr(exc, 'problem', exc)}") from None
+    return data, node
+
+
+def _merge(base, base_node, data, node):
+    """`data` over `base` (mappings key by key, anything else replaced), and their nodes alike."""
+    if not (isinstance(base, dict) and isinstance(data, dict)):
+        return data, node
+    merged = dict(base)
+    pairs = {k.value: (k, v) for k, v in base_node.value} if isinstance(base_node, yaml.MappingNode) else {}
+    own = {k.value: (k, v) for k, v in node.value} if isinstance(node, yaml.MappingNode) else {}
+    for key, value in data.items():
+        k, v = own.get(key, (None, None))
+        if key in merged:
+            merged[key], v = _merge(merged[key], pairs.get(key, (None, None))[1], value, v)
+        else:
+            merged[key] = value
+        if k is not None:
+            pairs[key] = (k, v)
+    return merged, yaml.MappingNode("tag:yaml.org,2002:map", list(pairs.values()))
+
+
+def _resolve(path: Path, chain: tuple[Path, ...] = ()) -> tuple[object, yaml.Node | None]:
+    """A config file's data and node with its `extends` chain merged in."""
+    data, node = _read(path)
+    if not (isinstance(data, dict) and EXTENDS in data):
+        return data, node
+    where = _location(node, EXTENDS, str(path))
+    ref = data.pop(EXTENDS)
+    if not isinstance(ref, str) or not ref:
+        raise ConfigError(f"{where}: '{EXTENDS}' must name a config file, got {ref!r}")
+    base_path = path.parent / ref
+    here = chain + (path.resolve(),)
+    if base_path.resolve() in here:
+        cycle = " -> ".join(str(p) for p in here + (base_path.resolve(),))
+        raise ConfigError(f"{where}: '{EXTENDS}' makes a cycle: {cycle}")
+    if not base_path.is_file():
+        raise ConfigError(f"{where}: '{EXTENDS}': no such config file {base_path}")
+    base, base_node = _resolve(base_path, here)
+    node.value = [(k, v) for k, v in node.value if k.value != EXTENDS]
+    return _merge(base, base_node, data, node)
+
+
+def load(cls, path: str | Path):
+    path = Path(path)
+    data, node = _resolve(path)
     return build(cls, data, str(path), node)
 
 

@@ -15,7 +15,7 @@ import numpy as np
 from mhc_core import paths
 from mhc_core import rotations as R
 from mhc_core.directives.directive import Directive, DirectiveError
-from mhc_core.directives.episodes import place
+from mhc_core.directives.episodes import origin, place
 from mhc_core.directives.layout import LAYOUT
 from mhc_core.directives.turning import DEFAULT_TURN_RATE, limit_turn
 from mhc_core.executor_api import HumanoidState, StepResult
@@ -90,7 +90,15 @@ class MHCExecutor:
         self._time = np.zeros(n)
         self.trajectories = [Trajectory(self.control_dt) for _ in range(n)]
         self.pool = FallenPool.get(self.env.model, cfg.physics)
+        self.action_noise, self._noise_rng = 0.0, np.random.default_rng(seed)
         self.reset_batch()
+
+    def perturb_actions(self, sigma: float, seed: int = 0) -> None:
+        """From now on add N(0, sigma) noise, drawn from a generator seeded with `seed`, to every
+        action mean the policy gives (how narrow a solution is: bench/clip_noise.py); 0 stops it."""
+        if not np.isfinite(sigma) or sigma < 0:
+            raise ValueError(f"perturb_actions: sigma must be a finite number >= 0, got {sigma}")
+        self.action_noise, self._noise_rng = float(sigma), np.random.default_rng(seed)
 
     def close(self) -> None:
         self.env.close()
@@ -143,8 +151,7 @@ class MHCExecutor:
         s = self.env.state
         yaw_now = float(R.heading(s.body_rot[i, 0]))
         if d.frame == "humanoid":  # anchor at the humanoid's own position and heading
-            yaw_clip = float(R.yaw_of_6d(d.values[0, LAYOUT.slices["root_rot"]]))
-            d = place(d, yaw_now - yaw_clip, s.body_pos[i, 0, :2])
+            d = place(d, yaw_now - origin(d)[1], s.body_pos[i, 0, :2])
         # a humanoid on the ground has no heading to turn from: its pelvis's points anywhere
         if self.turn_rate is not None and not self._fallen[i]:
             d = limit_turn(d, yaw_now, self.turn_rate, min(from_step, d.length - 1))
@@ -171,7 +178,10 @@ class MHCExecutor:
 
         obs = self.env.observe()
         for _ in range(steps):
-            out = self.env.step(policy_actions(self.model, obs))
+            actions = policy_actions(self.model, obs)
+            if self.action_noise > 0:
+                actions = actions + self.action_noise * self._noise_rng.standard_normal(actions.shape).astype(np.float32)
+            out = self.env.step(actions)
             obs = out.obs
             self._step += 1
             self._time += self.control_dt

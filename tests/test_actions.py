@@ -81,3 +81,58 @@ def test_the_velocity_cap_clips_the_lead_and_must_be_positive(model):
     for bad in (0.0, -1.0, float("nan")):
         with pytest.raises(ValueError, match="velocity_cap"):
             ActionConfig(velocity_target=True, velocity_cap=bad)
+
+
+def test_absolute_when_down_reads_a_humanoid_downs_actions_in_ases_mapping(model):
+    """actions.absolute_when_down: a row down under a directive that is up gets the absolute mapping
+    on every DoF, given or not; a row up, or down under a directive lying down itself, keeps the
+    residual around the directive's angles; actions_for inverts either."""
+    cfg = ActionConfig(residual_scale=1.0, velocity_target=True, absolute_when_down=True)
+    m = ActionMap(model, cfg)
+    residual = ActionMap(model, ActionConfig(residual_scale=1.0, velocity_target=True))
+    absolute = ActionMap(model, ActionConfig(mode="absolute"))
+    rng = np.random.default_rng(0)
+    ref = np.zeros((4, LAYOUT.size), np.float32)
+    ref[:, DOF] = rng.uniform(-0.5, 0.5, (4, DOF.stop - DOF.start))
+    ref[:, LAYOUT.slices["root_z"]] = 0.7
+    ref[3, LAYOUT.slices["root_z"]] = 0.2  # a directive on the ground itself (a fall clip's)
+    mask = np.stack([preset("full"), preset("full"), preset("root"), preset("full")])
+    vel = rng.uniform(-2, 2, (4, DOF.stop - DOF.start)).astype(np.float32)
+    a = rng.uniform(-1, 1, (4, model.nu)).astype(np.float32)
+    down = np.array([True, False, True, True])
+    t = m.targets(a, ref, mask, vel, down)
+    np.testing.assert_allclose(t[0], absolute.targets(a, ref, mask, vel)[0], atol=1e-6)
+    np.testing.assert_allclose(t[1], residual.targets(a, ref, mask, vel)[1], atol=1e-6)
+    np.testing.assert_allclose(t[2], residual.targets(a, ref, mask, vel)[2], atol=1e-6)  # nothing given: the same
+    np.testing.assert_allclose(t[3], residual.targets(a, ref, mask, vel)[3], atol=1e-6)  # held around its pose
+    assert np.abs(t[0] - residual.targets(a, ref, mask, vel)[0]).max() > 0.1
+    np.testing.assert_allclose(m.actions_for(t, ref, mask, vel, down=down), a, atol=1e-5)
+    with pytest.raises(ValueError, match="which humanoids are down"):
+        m.targets(a, ref, mask, vel)
+    with pytest.raises(ValueError, match="absolute_when_down needs actions.mode 'residual'"):
+        ActionConfig(mode="absolute", absolute_when_down=True)
+
+
+def test_the_env_passes_which_humanoids_are_down_to_the_mapping():
+    """MHCEnv.step reads its actions at the state they are taken in: a humanoid placed down gets
+    the absolute mapping under absolute_when_down."""
+    import dataclasses
+
+    from mhc_core import config as config_io
+    from mhc_core.paths import REPO_ROOT
+    from mhc_core.sim.env import MHCEnv
+    from mhc_core.sim.fallen import FallenPool
+    from mhc_core.training.config import TrainConfig
+
+    smoke = config_io.load(TrainConfig, REPO_ROOT / "configs" / "smoke.yaml").env
+    env = MHCEnv(dataclasses.replace(smoke, n_envs=2, actions=dataclasses.replace(smoke.actions, absolute_when_down=True)))
+    env.reset()
+    q, v = FallenPool.get(env.model, env.cfg.physics).sample(np.random.default_rng(0), (0.0, 0.0))
+    env.place(np.array([0]), q[None], v[None])
+    assert env.is_fallen(env.state).tolist() == [True, False]
+    seen = []
+    targets = env.action_map.targets
+    env.action_map.targets = lambda *args: seen.append(args[-1]) or targets(*args)
+    env.step(np.zeros((2, env.model.nu), np.float32))
+    assert seen[0].tolist() == [True, False]
+    env.close()

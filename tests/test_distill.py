@@ -84,17 +84,64 @@ def test_the_walking_teacher_sees_a_rising_start_under_a_standing_directive_aske
     mask[4, LAYOUT.slices["root_z"]] = False  # no height given: not raised
     env = types.SimpleNamespace(rising=np.array([True, True, False, True, True]), mask=mask)
     route = np.array([0, 2, 0, 0, 0])  # row 1 has its own teacher
-    seen, rows = teacher_view(obs, route, env, rise_height=0.9)
+    seen, rows, masks = teacher_view(obs, route, env, rise_height=0.9)
+    assert masks is None  # no down_view: every teacher sees the student's masks
     assert rows.tolist() == [True, False, False, False, False]
     raised = directive_root_heights(seen.numpy())
     assert np.allclose(raised[0], 0.9) and torch.equal(seen[0, :PROPRIO_SIZE], obs[0, :PROPRIO_SIZE])
     assert torch.equal(seen[1:], obs[1:])
-    plain, none = teacher_view(obs, route, env, rise_height=None)
+    plain, none, _ = teacher_view(obs, route, env, rise_height=None)
     assert plain is obs and not none.any()
-    again, unchanged = teacher_view(seen, route, env, rise_height=0.9)  # already asking that much
+    again, unchanged, _ = teacher_view(seen, route, env, rise_height=0.9)  # already asking that much
     assert again is seen and not unchanged.any()
     with pytest.raises(ValueError, match="rise_height"):
         DistillConfig(walk_teacher="w.pt", rise_height=0.5)
+
+
+def test_down_view_shows_the_getup_teacher_the_states_down_through_a_narrower_mask(tmp_path):
+    """distill.down_view: the get-up teacher's rows (route 1) are observed through the preset
+    (observations.narrowed), and their labels read its PD targets under that mask in the student's
+    mapping: residuals around the directive's joints for the student, absolute for the teacher."""
+    from mhc_core.directives.masks import preset
+    from mhc_core.sim.env import MHCEnv
+    from mhc_core.sim.observations import narrowed
+
+    walk, getup = _teacher(tmp_path / "w.pt", 1), _teacher(tmp_path / "g.pt", 2, scale=3.0)
+    cfg = DistillConfig(walk_teacher=str(walk), getup_teacher=str(getup), down_view="root")
+    teachers = Teachers(cfg, SMOKE.env)
+    env = MHCEnv(dataclasses.replace(SMOKE.env, n_envs=4))
+    env.reset()
+    env.values[3, :, LAYOUT.slices["root_z"]] = 0.2  # a directive on the ground itself: keeps its pose
+    obs = torch.from_numpy(env.observe())
+    assert (directive_root_heights(obs.numpy())[:3] > 0.6).all()  # Idle_Ready stands
+    lying = obs
+    route = np.array([1, 0, 1, 1])
+    seen, raised, masks = teacher_view(lying, route, env, rise_height=None, down_view=cfg.down_view)
+    assert not raised.any()
+    root = preset("root")
+    np.testing.assert_array_equal(masks[[0, 2]], env.mask[[0, 2]] & root)
+    np.testing.assert_array_equal(masks[[1, 3]], env.mask[[1, 3]])
+    np.testing.assert_array_equal(seen[[0, 2]].numpy(), narrowed(obs[[0, 2]].numpy(), masks[[0, 2]]))
+    assert torch.equal(seen[[1, 3]], lying[[1, 3]]) and not torch.equal(seen[0], obs[0])
+    route = np.array([1, 0, 1, 0])
+    labels = teachers.label(seen, route, env, masks)
+    plain = teachers.label(seen, route, env)  # the same observations, read as if under the student's mask
+    assert torch.equal(labels[[1, 3]], plain[[1, 3]])
+    assert (labels[[0, 2]] - plain[[0, 2]]).abs().max() > 1e-2
+    # the labels give the teacher's own PD targets where the student's mapping reaches them
+    with torch.no_grad():
+        a = load_policy(getup)[0].act_mean(seen[[0, 2]]).clamp(-1, 1).numpy()
+    ref, dof_vel = env.action_inputs(velocity=True)
+    want = env.action_map.targets(a, ref[[0, 2]], masks[[0, 2]], dof_vel[[0, 2]])
+    got = env.action_map.targets(labels[[0, 2]].numpy(), ref[[0, 2]], env.mask[[0, 2]], dof_vel[[0, 2]])
+    inside = np.abs(labels[[0, 2]].numpy()) < 1 - 1e-6
+    assert inside.mean() > 0.3
+    np.testing.assert_allclose(got[inside], want[inside], atol=1e-4)
+    env.close()
+    with pytest.raises(ValueError, match="down_view: unknown mask preset 'nope'"):
+        DistillConfig(walk_teacher="w.pt", getup_teacher="g.pt", down_view="nope")
+    with pytest.raises(ValueError, match="down_view needs distill.getup_teacher"):
+        DistillConfig(walk_teacher="w.pt", down_view="root")
 
 
 def test_rise_weight_weighs_the_raised_labels_in_the_loss():

@@ -572,3 +572,25 @@ def test_one_segment_episodes_end_with_their_clip(lib):
     for i, (truncated, length, clip) in ends.items():
         assert truncated and length == lengths[i] and clip == env.lib.names[0]
     env.close()
+
+
+@pytest.mark.parametrize("preset_name", ["root", "proprio", "keypoints", "joystick_upper", "full"])
+def test_a_narrowed_observation_is_the_one_the_narrower_directive_gives(preset_name):
+    """observations.narrowed: the student's full-directive observation seen through another mask
+    equals what the env observes under the same directive with that mask."""
+    from mhc_core.directives.builders import clip
+    from mhc_core.directives.masks import preset
+    from mhc_core.executor import MHCExecutor
+    from mhc_core.sim.observations import narrowed
+
+    ex = MHCExecutor(n=2, seed=0)
+    ex.reset_batch(poses=["Atk_SlashLeft@20"] * 2, positions=[(1.0, -2.0)] * 2, headings=[0.7] * 2)
+    full, narrow = clip("Atk_SlashLeft", start=0.5), clip("Atk_SlashLeft", start=0.5, mask=preset_name)
+    for i, d in enumerate((full, narrow)):
+        ex._start(i, d)
+    obs = ex.env.observe()
+    assert not np.array_equal(obs[0], obs[1]) or preset_name == "full"
+    seen = narrowed(obs[:1], preset(preset_name)[None])
+    np.testing.assert_allclose(seen[0], obs[1], atol=1e-5)  # the keypoints anchored in float64: rounding
+    np.testing.assert_array_equal(obs[:1], ex.env.observe()[:1])  # a copy: the student's rows unchanged
+    ex.close()

@@ -58,3 +58,17 @@ def test_the_getup_check_times_each_trials_first_stand():
         if case["got_up"]:
             assert 0.0 < case["first_up_s"] <= 2.0  # every trial starts down
     assert result["got_up_rate"] == sum(c["got_up"] for c in result["cases"]) / 4
+
+
+def test_the_getup_trials_can_ask_to_rise_to_another_directive():
+    """bench/getup_trials.py --clip: the same trials under a clip's directive; the standing joystick
+    by default."""
+    from mhc_core.directives.builders import clip
+    from mhc_core.evaluation.stage1 import _getup
+    from mhc_core.executor import MHCExecutor
+    ex = MHCExecutor(n=2, seed=0)
+    _getup(ex, seed=0, seconds=0.5)
+    assert ex.trajectories[0].labels[-1].startswith("joystick")
+    result = _getup(ex, seed=0, seconds=0.5, directive=clip("Idle_Ready", mask="proprio"))
+    assert "Idle_Ready" in ex.trajectories[0].labels[-1] and len(result["cases"]) == 2
+    ex.close()

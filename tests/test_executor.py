@@ -204,3 +204,26 @@ def test_the_executor_turns_a_joystick_heading_at_its_turn_rate(policy_file):
     assert np.allclose(_directive_headings(limited, 40), np.pi / 2, atol=1e-5)
     for e in (limited, at_once):
         e.close()
+
+
+@pytest.mark.parametrize("mask", ["keypoints", "sparse_keypoints"])
+def test_a_clip_masked_without_its_root_is_anchored_like_the_whole_clip(mask):
+    """A clip's directive without root channels still starts at the humanoid and faces its way: the
+    executor anchors it by the clip's own first pose (its qpos), not by the zeros the mask leaves."""
+    from mhc_core.directives.builders import clip
+    from mhc_core.directives.episodes import origin
+    from mhc_core.directives.layout import LAYOUT
+
+    full, masked = clip("Atk_SlashLeft", start=0.5), clip("Atk_SlashLeft", start=0.5, mask=mask)
+    (xy_f, yaw_f), (xy_m, yaw_m) = origin(full), origin(masked)
+    np.testing.assert_allclose(xy_m, xy_f, atol=1e-5)
+    assert yaw_m == pytest.approx(yaw_f, abs=1e-5) and abs(yaw_f) > 0.1  # the clip does not face +x
+    ex = MHCExecutor(n=2, seed=0)
+    ex.reset_batch(positions=[(1.0, -2.0)] * 2, headings=[0.7] * 2)
+    ex._start(0, full)
+    ex._start(1, masked)
+    g = LAYOUT.slices["global_pos"]
+    given = masked.mask[g]
+    np.testing.assert_allclose(ex.env.values[1, :masked.length, g][:, given], ex.env.values[0, :full.length, g][:, given],
+                               atol=1e-5)
+    ex.close()

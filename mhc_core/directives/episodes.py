@@ -92,9 +92,23 @@ def scaled_weights(lib: MotionLibrary, scale: dict[str, float] | None) -> np.nda
     return w / w.sum()
 
 
+def origin(d: Directive) -> tuple[np.ndarray, float]:
+    """A directive's first root position (x, y) and heading: its root channels' where it gives them,
+    else those of the motion it was made from (a clip masked to its keypoints keeps its qpos); zero
+    where it has neither."""
+    xy = d.values[0, LAYOUT.slices["root_xy"]].astype(np.float64)
+    yaw = float(R.yaw_of_6d(d.values[0, LAYOUT.slices["root_rot"]]))
+    if d.qpos is not None:
+        if not d.has("root_xy"):
+            xy = np.asarray(d.qpos[0, :2], np.float64)
+        if not d.has("root_rot"):
+            yaw = float(R.heading(R.from_wxyz(d.qpos[0, 3:7])))
+    return xy, yaw
+
+
 def place(d: Directive, yaw: float, start_xy) -> Directive:
-    """Rotate a directive about its first root position and move that position to start_xy."""
-    pivot = d.values[0, LAYOUT.slices["root_xy"]].astype(np.float64)
+    """Rotate a directive about its first root position (origin()'s) and move that position to start_xy."""
+    pivot = origin(d)[0]
     shift = np.asarray(start_xy, np.float64) - pivot
     q = None if d.qpos is None else transform_qpos(d.qpos, yaw, pivot, shift)
     v = None if d.qvel is None else transform_qvel(d.qvel, yaw)

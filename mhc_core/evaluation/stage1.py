@@ -191,14 +191,15 @@ def walk_forward(checkpoint=None, speed: float = 0.6, seconds: float = 5.0) -> d
             "fell": bool(r.state.fallen)}
 
 
-def _getup(ex: MHCExecutor, seed: int, seconds: float = 5.0) -> dict:
+def _getup(ex: MHCExecutor, seed: int, seconds: float = 5.0, directive=None) -> dict:
     """Up: the pelvis above 0.7 m in a pose that is not down (env.fallen_poses: the head above
     the pelvis, nothing but the feet and props on the ground) at some step within `seconds` (the
-    check's 5 s). Each case also says when it first was up (`first_up_s`, None if never) and
-    whether the last pose is not down (`ended_up`): a humanoid up for a moment and down again got
-    up by the first rule alone."""
+    check's 5 s), under `directive` (None: the check's standing joystick). Each case also says when
+    it first was up (`first_up_s`, None if never) and whether the last pose is not down
+    (`ended_up`): a humanoid up for a moment and down again got up by the first rule alone."""
     ex.reset_batch(poses=["fallen"] * ex.n, seed=seed)
-    ex.execute_batch([joystick(0.0, 0.0, seconds=seconds + 1)] * ex.n, seconds)
+    d = joystick(0.0, 0.0, seconds=seconds + 1) if directive is None else directive
+    ex.execute_batch([d] * ex.n, seconds)
     cases = []
     for t in ex.trajectories:
         body = _body_positions(ex, np.array(t.qpos))

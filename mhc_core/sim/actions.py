@@ -18,6 +18,7 @@ import numpy as np
 from mhc_core.directives.layout import LAYOUT
 from mhc_core.rotations import wrap_angle
 from mhc_core.sim.character import original_joint_limits
+from mhc_core.sim.rewards import directive_lies_down
 from mhc_core.skeleton import JOINT_BODIES
 
 
@@ -35,14 +36,31 @@ class ActionConfig:
     # change Euler branch (x and z jump by about pi, forced by the joint ranges) the central
     # difference reads 30-47 rad/s and would lead the target 3-4.7 rad past the flip.
     velocity_cap: float | None = None
+    # A humanoid down (env.fallen_poses, at the state the action is taken in) under a directive that
+    # does not lie down itself (rewards.directive_lies_down at the coming step) gets ASE's absolute
+    # mapping on every DoF, its directive's angles given or not: its way up needs PD targets far from
+    # a standing directive's angles. The get-up teacher's labels read in a residual_scale 1.0
+    # mapping under a standing clip lie beyond +-1 in 23% of their entries, and those clipped
+    # labels raise none of 16 (`python bench/teacher_rise.py CONFIG --clips Idle_Ready`). Where the
+    # directive lies down too (a fall clip on the ground) the residual around its pose holds it.
+    absolute_when_down: bool = False
 
     def __post_init__(self):
         if self.mode not in ("residual", "absolute"):
             raise ValueError(f"actions.mode must be 'residual' or 'absolute', got '{self.mode}'")
         if self.velocity_target and self.mode != "residual":
             raise ValueError("actions.velocity_target needs actions.mode 'residual' (the directive's angles as PD targets)")
+        if self.absolute_when_down and self.mode != "residual":
+            raise ValueError("actions.absolute_when_down needs actions.mode 'residual' (absolute is absolute throughout)")
         if self.velocity_cap is not None and not self.velocity_cap > 0:
             raise ValueError(f"actions.velocity_cap must be a positive speed in rad/s or null, got {self.velocity_cap}")
+
+
+def rising_rows(down: np.ndarray, ref_next: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """(N,) the humanoids down whose directive rows ref_next do not lie down themselves: those that
+    actions.absolute_when_down reads in the absolute mapping, and distill.down_view shows the
+    get-up teacher through another mask."""
+    return np.asarray(down, bool) & ~directive_lies_down(ref_next, mask)
 
 
 def directive_dof_velocity(ref_before: np.ndarray, ref_after: np.ndarray, dt: float) -> np.ndarray:
@@ -72,26 +90,33 @@ class ActionMap:
         self.lead = (-model.actuator_biasprm[:, 2] / model.actuator_gainprm[:, 0]).astype(np.float32)
 
     def targets(self, actions: np.ndarray, ref_next: np.ndarray, mask: np.ndarray,
-                dof_velocity: np.ndarray | None = None) -> np.ndarray:
+                dof_velocity: np.ndarray | None = None, down: np.ndarray | None = None) -> np.ndarray:
         """PD targets for `actions` under directive rows ref_next (N, D); `dof_velocity`
-        (directive_dof_velocity at ref_next) is needed under velocity_target."""
-        base, scale = self._base_and_scale(ref_next, mask, dof_velocity)
+        (directive_dof_velocity at ref_next) is needed under velocity_target, `down` (N,: which
+        humanoids are down now) under absolute_when_down."""
+        base, scale = self._base_and_scale(ref_next, mask, dof_velocity, down)
         return base + scale * actions
 
     def actions_for(self, targets: np.ndarray, ref_next: np.ndarray, mask: np.ndarray,
-                    dof_velocity: np.ndarray | None = None, clip: bool = True) -> np.ndarray:
+                    dof_velocity: np.ndarray | None = None, clip: bool = True,
+                    down: np.ndarray | None = None) -> np.ndarray:
         """The actions in [-1, 1] whose PD targets are `targets` (clipped where none reach them; with
         `clip` off, beyond +-1 where they lie outside this mapping's reach): how a policy of another
         action mapping's targets read in this one's (distillation across mappings)."""
-        base, scale = self._base_and_scale(ref_next, mask, dof_velocity)
+        base, scale = self._base_and_scale(ref_next, mask, dof_velocity, down)
         actions = (targets - base) / scale
         return (np.clip(actions, -1.0, 1.0) if clip else actions).astype(np.float32)
 
-    def _base_and_scale(self, ref_next: np.ndarray, mask: np.ndarray, dof_velocity: np.ndarray | None):
+    def _base_and_scale(self, ref_next: np.ndarray, mask: np.ndarray, dof_velocity: np.ndarray | None,
+                        down: np.ndarray | None = None):
         """targets = base + scale * actions, each (N, DoFs)."""
         if self.cfg.mode == "absolute":
             return np.broadcast_to(self.offset, (len(ref_next), len(self.offset))), self.scale
         given = mask[:, self.dof]
+        if self.cfg.absolute_when_down:
+            if down is None:
+                raise ValueError("actions.absolute_when_down: the mapping needs which humanoids are down")
+            given = given & ~rising_rows(down, ref_next, mask)[:, None]
         base = ref_next[:, self.dof]
         if self.cfg.velocity_target:
             if dof_velocity is None:

@@ -357,7 +357,8 @@ class MHCEnv:
     def step(self, actions: np.ndarray) -> StepOutput:
         actions = np.clip(np.asarray(actions, np.float32), -1.0, 1.0)
         ref_next, dof_vel = self.action_inputs(self.cfg.actions.velocity_target)
-        ctrl = self.action_map.targets(actions, ref_next, self.mask, dof_vel)
+        down = self.is_fallen(self.state) if self.cfg.actions.absolute_when_down else None
+        ctrl = self.action_map.targets(actions, ref_next, self.mask, dof_vel, down)
         blown = self.physics.step(ctrl)
         if blown.any():  # detect, reset, report: the state is unusable, the episode ends as a failure
             self.blowups += int(blown.sum())

@@ -71,3 +71,19 @@ def directive_window(values: np.ndarray, ids: np.ndarray, t: np.ndarray, window:
                                   np.ascontiguousarray(s.body_pos[:, 0]), *s.heading_cos_sin, _FRAME_FREE.start,
                                   _FRAME_FREE.stop, _GLOBAL.start)
     return obs
+
+
+def narrowed(obs: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """Observation rows (N, obs_size) as directives masked down to `mask` (N, D; each row's within
+    the mask its directive has) would give them: a copy with the window's numbers of the dropped
+    dimensions zero and the mask view `mask`'s. A window number depends only on its own dimension
+    and the simulated state (positions are relative to the simulated root), so nothing else changes.
+    How a teacher sees the student's directive through another mask (distill.down_view)."""
+    steps = (obs.shape[1] - PROPRIO_SIZE - OBS_STEP) // OBS_STEP
+    keep = np.asarray(mask, bool)[:, OBS_INDEX]
+    out = obs.copy()
+    window = out[:, PROPRIO_SIZE:PROPRIO_SIZE + steps * OBS_STEP].reshape(len(out), steps, OBS_STEP)
+    window *= keep[:, None, :]
+    out[:, PROPRIO_SIZE:PROPRIO_SIZE + steps * OBS_STEP] = window.reshape(len(out), -1)
+    out[:, PROPRIO_SIZE + steps * OBS_STEP:] = keep
+    return out

@@ -27,10 +27,11 @@ import torch
 from torch import nn
 
 from mhc_core.directives.layout import LAYOUT
+from mhc_core.directives.masks import PRESETS, preset
 from mhc_core.motion.clip import short_name
-from mhc_core.sim.actions import ActionConfig, ActionMap
+from mhc_core.sim.actions import ActionConfig, ActionMap, rising_rows
 from mhc_core.sim.env import GOT_UP_PELVIS, EnvConfig, MHCEnv
-from mhc_core.sim.observations import directive_root_heights
+from mhc_core.sim.observations import directive_root_heights, narrowed
 from mhc_core.training.checkpoint import CheckpointError, load_policy, world_differences
 from mhc_core.training.networks import ActorCritic
 
@@ -48,6 +49,12 @@ class DistillConfig:
     # yet, under a directive whose root height stands (given, >= GOT_UP_PELVIS); None: as given
     rise_height: float | None = None
     rise_weight: float = 1.0  # the loss weight of those labels (they are ~1% of the samples)
+    # A mask preset (directives/masks.py) the get-up teacher sees the directives of the states down
+    # through, narrowed from each row's own mask, where the directive stands (teacher_view); None: as
+    # given. Get-up teachers rise from the ground under a root directive and lie still under a
+    # pose-bearing one (full, proprio): labelled through "root" they teach the student to rise under
+    # those too. Under the residual mapping a way up is out of reach: see actions.absolute_when_down.
+    down_view: str | None = None
     lr: float = 5e-5
     buffer: int = 32768  # samples kept (DAgger's aggregate, a ring: the oldest go first)
     minibatch: int = 4096
@@ -64,6 +71,10 @@ class DistillConfig:
                 raise ValueError(f"distill.{field} needs distill.walk_teacher (which labels the other states)")
         if self.rise_height is not None and not GOT_UP_PELVIS < self.rise_height < 2.0:
             raise ValueError(f"distill.rise_height must be in ({GOT_UP_PELVIS}, 2.0) m, got {self.rise_height}")
+        if self.down_view is not None and self.down_view not in PRESETS:
+            raise ValueError(f"distill.down_view: unknown mask preset '{self.down_view}'; presets: {sorted(PRESETS)}")
+        if self.down_view is not None and self.getup_teacher is None:
+            raise ValueError("distill.down_view needs distill.getup_teacher (which labels the states down)")
         if not self.rise_weight > 0:
             raise ValueError(f"distill.rise_weight must be positive, got {self.rise_weight}")
         if not 0 < self.minibatch <= self.buffer:
@@ -164,21 +175,27 @@ class Teachers:
         return out
 
     @torch.inference_mode()
-    def label(self, obs: torch.Tensor, route: np.ndarray, env: MHCEnv | None = None) -> torch.Tensor:
+    def label(self, obs: torch.Tensor, route: np.ndarray, env: MHCEnv | None = None,
+              masks: np.ndarray | None = None) -> torch.Tensor:
         """Each row's teacher action mean, the teacher `route` (from route()) names, in the student's
         action mapping: `env` (the student's, at the state `obs` observes) is needed where a
-        teacher's mapping differs."""
+        teacher's mapping differs, or where `masks` (N, D: the mask each row's teacher saw the
+        directive through, teacher_view's; None: the student's) differs from the student's."""
         out = torch.empty(len(obs), self.walk.n_actions)
         for k in np.unique(route):
             rows = route == k
             a = self.by_route[int(k)].act_mean(obs if rows.all() else obs[torch.from_numpy(rows)])
-            if self.actions_by_route[k] != self.student_actions:
-                a = torch.from_numpy(self._translate(a.numpy(), self.actions_by_route[k], env, rows))
+            seen = None if masks is None or env is None else masks[rows]
+            narrowed = seen is not None and not np.array_equal(seen, env.mask[rows])
+            if self.actions_by_route[k] != self.student_actions or narrowed:
+                a = torch.from_numpy(self._translate(a.numpy(), self.actions_by_route[k], env, rows, seen))
             out[torch.from_numpy(rows)] = a
         return out
 
-    def _translate(self, actions: np.ndarray, mapping: ActionConfig, env: MHCEnv | None, rows: np.ndarray) -> np.ndarray:
-        """Teacher actions under `mapping` -> the student's actions with the same PD targets."""
+    def _translate(self, actions: np.ndarray, mapping: ActionConfig, env: MHCEnv | None, rows: np.ndarray,
+                   seen: np.ndarray | None = None) -> np.ndarray:
+        """Teacher actions under `mapping`, given with the directive seen through masks `seen` (the
+        student's where None) -> the student's actions with the same PD targets."""
         if env is None:
             raise ValueError(f"a teacher with env.actions {mapping} labels for a student with {self.student_actions}: "
                              "label() needs the env to translate its actions")
@@ -186,8 +203,10 @@ class Teachers:
             self._maps[mapping] = ActionMap(env.model, mapping)
         ref_next, dof_vel = env.action_inputs(velocity=True)
         ref_next, dof_vel, mask = ref_next[rows], dof_vel[rows], env.mask[rows]
-        targets = self._maps[mapping].targets(np.clip(actions, -1.0, 1.0), ref_next, mask, dof_vel)  # as its env would
-        return env.action_map.actions_for(targets, ref_next, mask, dof_vel)
+        down = env.is_fallen(env.state)[rows]
+        seen = mask if seen is None else seen
+        targets = self._maps[mapping].targets(np.clip(actions, -1.0, 1.0), ref_next, seen, dof_vel, down)  # as its env would
+        return env.action_map.actions_for(targets, ref_next, mask, dof_vel, down=down)
 
 
 _ROOT_Z = LAYOUT.slices["root_z"].start
@@ -206,15 +225,32 @@ def raise_root_heights(obs: torch.Tensor, rows: np.ndarray, height: float) -> tu
     return out, changed
 
 
-def teacher_view(obs: torch.Tensor, route: np.ndarray, env: MHCEnv,
-                 rise_height: float | None) -> tuple[torch.Tensor, np.ndarray]:
-    """The observations the teachers label, and the rows raised: the student's, except (rise_height)
-    the rows the walking teacher labels (route 0) of fallen starts off the ground, not up yet
-    (env.rising), under a directive that stands: their window's root heights raised to rise_height."""
-    if rise_height is None:
-        return obs, np.zeros(len(obs), bool)
-    stands = directive_root_heights(obs.numpy())[:, 0] >= GOT_UP_PELVIS
-    return raise_root_heights(obs, (route == 0) & env.rising & env.mask[:, _ROOT_Z] & stands, rise_height)
+def teacher_view(obs: torch.Tensor, route: np.ndarray, env: MHCEnv, rise_height: float | None,
+                 down_view: str | None = None) -> tuple[torch.Tensor, np.ndarray, np.ndarray | None]:
+    """The observations the teachers label, the rows raised, and the masks the teachers see the
+    directives through (None: the student's): the student's, except (rise_height) the rows the
+    walking teacher labels (route 0) of fallen starts off the ground, not up yet (env.rising), under
+    a directive that stands: their window's root heights raised to rise_height; and (down_view) the
+    rows the get-up teacher labels (route 1) under a directive that gives its root height and does
+    not lie down at the coming step, narrowed to that preset (observations.narrowed)."""
+    raised = np.zeros(len(obs), bool)
+    if rise_height is not None:
+        stands = directive_root_heights(obs.numpy())[:, 0] >= GOT_UP_PELVIS
+        obs, raised = raise_root_heights(obs, (route == 0) & env.rising & env.mask[:, _ROOT_Z] & stands, rise_height)
+    if down_view is None:
+        return obs, raised, None
+    # Only where the directive is up and gives its height (actions.rising_rows: lying down itself, a
+    # fall clip on the ground, a directive's pose is the one to keep): the same rows that
+    # actions.absolute_when_down reads in the absolute mapping.
+    ref_next, _ = env.action_inputs(velocity=False)
+    down = rising_rows(route == 1, ref_next, env.mask) & env.mask[:, _ROOT_Z]
+    if not down.any():
+        return obs, raised, None
+    masks = env.mask.copy()
+    masks[down] &= preset(down_view)
+    seen = obs.numpy().copy()
+    seen[down] = narrowed(seen[down], masks[down])
+    return torch.from_numpy(seen), raised, masks
 
 
 def distill_update(model: ActorCritic, opt: torch.optim.Optimizer, buffer: LabelBuffer, cfg: DistillConfig,
