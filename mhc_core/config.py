@@ -2,8 +2,9 @@
 file, line and field.
 
 A config file may start from another: a top-level `extends: other.yaml` (a path relative to the
-file) takes that file's settings, and the file's own keys change them. Mappings merge key by key;
-anything else (a list, a number, a string) replaces the base's value.
+file) takes that file's settings, and the file's own keys change them. Mappings merge key by key,
+so an entry of a base's mapping (one of distill.clip_teachers) can be changed but not removed (null
+replaces the whole field); anything else (a list, a number, a string) replaces the base's value.
 """
 from __future__ import annotations
 
@@ -55,8 +56,8 @@ def build(cls, data: dict, where: str = "<config>", node: yaml.Node | None = Non
         if key not in names:
             raise ConfigError(f"{loc}: unknown field '{field_path}'; known fields: {sorted(names)}")
         typ = hints[key]
-        if dataclasses.is_dataclass(typ):
-            kwargs[key] = build(typ, value, where, _child(node, key), field_path)
+        if dataclasses.is_dataclass(typ):  # errors about the whole field name where it was given
+            kwargs[key] = build(typ, value, loc, _child(node, key), field_path)
             continue
         try:
             kwargs[key] = _coerce(typ, value)
@@ -159,6 +160,8 @@ def _resolve(path: Path, chain: tuple[Path, ...] = ()) -> tuple[object, yaml.Nod
     if not base_path.is_file():
         raise ConfigError(f"{where}: '{EXTENDS}': no such config file {base_path}")
     base, base_node = _resolve(base_path, here)
+    if not isinstance(base, dict | None):
+        raise ConfigError(f"{base_path}: a config extended by {path} must be a mapping, got {type(base).__name__}")
     node.value = [(k, v) for k, v in node.value if k.value != EXTENDS]
     return _merge(base, base_node, data, node)
 

@@ -70,6 +70,17 @@ def test_a_bad_extends_is_a_clear_error(tmp_path, text, message):
         config_io.load(TrainConfig, child)
 
 
+def test_a_base_that_is_not_a_mapping_and_a_nested_error_in_a_base(tmp_path):
+    _write(tmp_path, "list.yaml", "- 1\n- 2\n")
+    child = _write(tmp_path, "child.yaml", "extends: list.yaml\n")
+    with pytest.raises(config_io.ConfigError, match=r"list\.yaml: a config extended by .*child\.yaml must be a mapping"):
+        config_io.load(TrainConfig, child)
+    _write(tmp_path, "base.yaml", "run: {name: b}\nenv: 5\n")
+    child.write_text("extends: base.yaml\n")
+    with pytest.raises(config_io.ConfigError, match=r"base\.yaml:2: 'env' must be a mapping"):
+        config_io.load(TrainConfig, child)
+
+
 def test_a_cycle_through_two_files(tmp_path):
     _write(tmp_path, "a.yaml", "extends: b.yaml\n")
     _write(tmp_path, "b.yaml", "extends: a.yaml\n")

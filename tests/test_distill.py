@@ -114,15 +114,14 @@ def test_down_view_shows_the_getup_teacher_the_states_down_through_a_narrower_ma
     env.values[3, :, LAYOUT.slices["root_z"]] = 0.2  # a directive on the ground itself: keeps its pose
     obs = torch.from_numpy(env.observe())
     assert (directive_root_heights(obs.numpy())[:3] > 0.6).all()  # Idle_Ready stands
-    lying = obs
     route = np.array([1, 0, 1, 1])
-    seen, raised, masks = teacher_view(lying, route, env, rise_height=None, down_view=cfg.down_view)
+    seen, raised, masks = teacher_view(obs, route, env, rise_height=None, down_view=cfg.down_view)
     assert not raised.any()
     root = preset("root")
     np.testing.assert_array_equal(masks[[0, 2]], env.mask[[0, 2]] & root)
     np.testing.assert_array_equal(masks[[1, 3]], env.mask[[1, 3]])
     np.testing.assert_array_equal(seen[[0, 2]].numpy(), narrowed(obs[[0, 2]].numpy(), masks[[0, 2]]))
-    assert torch.equal(seen[[1, 3]], lying[[1, 3]]) and not torch.equal(seen[0], obs[0])
+    assert torch.equal(seen[[1, 3]], obs[[1, 3]]) and not torch.equal(seen[0], obs[0])
     route = np.array([1, 0, 1, 0])
     labels = teachers.label(seen, route, env, masks)
     plain = teachers.label(seen, route, env)  # the same observations, read as if under the student's mask
@@ -142,6 +141,41 @@ def test_down_view_shows_the_getup_teacher_the_states_down_through_a_narrower_ma
         DistillConfig(walk_teacher="w.pt", getup_teacher="g.pt", down_view="nope")
     with pytest.raises(ValueError, match="down_view needs distill.getup_teacher"):
         DistillConfig(walk_teacher="w.pt", down_view="root")
+
+
+def test_a_humanoid_down_is_labelled_in_the_absolute_mapping_where_absolute_when_down(tmp_path):
+    """actions.absolute_when_down with distill.down_view: a humanoid on the ground under a standing
+    full directive gets the get-up teacher's PD targets exactly (no clipping: the absolute mapping
+    reaches them), where the residual mapping would clip them."""
+    from mhc_core.sim.env import MHCEnv
+    from mhc_core.sim.fallen import FallenPool
+
+    walk, getup = _teacher(tmp_path / "w.pt", 1), _teacher(tmp_path / "g.pt", 2, scale=3.0)
+    env_cfg = dataclasses.replace(SMOKE.env, n_envs=2,
+                                  actions=dataclasses.replace(SMOKE.env.actions, absolute_when_down=True))
+    teachers = Teachers(DistillConfig(walk_teacher=str(walk), getup_teacher=str(getup), down_view="root"), env_cfg)
+    env = MHCEnv(env_cfg)
+    env.reset()
+    q, v = FallenPool.get(env.model, env.cfg.physics).sample(np.random.default_rng(0), (0.0, 0.0))
+    env.place(np.array([0]), q[None], v[None])
+    assert env.is_fallen(env.state).tolist() == [True, False] and env.mask[0].all()
+    obs, route = torch.from_numpy(env.observe()), np.array([1, 0])
+    seen, _, masks = teacher_view(obs, route, env, rise_height=None, down_view="root")
+    labels = teachers.label(seen, route, env, masks).numpy()
+    with torch.no_grad():
+        a = load_policy(getup)[0].act_mean(seen[:1]).clamp(-1, 1).numpy()
+    ref, dof_vel = env.action_inputs(velocity=True)
+    down = env.is_fallen(env.state)
+    want = env.action_map.targets(a, ref[:1], masks[:1], dof_vel[:1], down[:1])
+    got = env.action_map.targets(labels[:1], ref[:1], env.mask[:1], dof_vel[:1], down[:1])
+    np.testing.assert_allclose(got, want, atol=1e-4)
+    # the teacher's mapping is the student's (smoke's), both absolute here: its actions unchanged
+    np.testing.assert_allclose(labels[0], a[0], atol=1e-5)
+    residual = dataclasses.replace(env_cfg.actions, absolute_when_down=False)
+    from mhc_core.sim.actions import ActionMap
+    clipped = ActionMap(env.model, residual).actions_for(want, ref[:1], env.mask[:1], dof_vel[:1], clip=False)
+    assert (np.abs(clipped) > 1).any()  # the residual mapping around the standing clip would not
+    env.close()
 
 
 def test_rise_weight_weighs_the_raised_labels_in_the_loss():

@@ -186,8 +186,8 @@ class Teachers:
             rows = route == k
             a = self.by_route[int(k)].act_mean(obs if rows.all() else obs[torch.from_numpy(rows)])
             seen = None if masks is None or env is None else masks[rows]
-            narrowed = seen is not None and not np.array_equal(seen, env.mask[rows])
-            if self.actions_by_route[k] != self.student_actions or narrowed:
+            other_view = seen is not None and not np.array_equal(seen, env.mask[rows])
+            if self.actions_by_route[k] != self.student_actions or other_view:
                 a = torch.from_numpy(self._translate(a.numpy(), self.actions_by_route[k], env, rows, seen))
             out[torch.from_numpy(rows)] = a
         return out
@@ -240,8 +240,10 @@ def teacher_view(obs: torch.Tensor, route: np.ndarray, env: MHCEnv, rise_height:
     if down_view is None:
         return obs, raised, None
     # Only where the directive is up and gives its height (actions.rising_rows: lying down itself, a
-    # fall clip on the ground, a directive's pose is the one to keep): the same rows that
-    # actions.absolute_when_down reads in the absolute mapping.
+    # fall clip on the ground, a directive's pose is the one to keep). The get-up teacher's rows are
+    # env.down's: on the ground now, or a fallen start not up yet; actions.absolute_when_down reads
+    # only the first in the absolute mapping, so a start off the ground but not up keeps the residual
+    # mapping (its labels clipped where out of reach) while the teacher goes on rising.
     ref_next, _ = env.action_inputs(velocity=False)
     down = rising_rows(route == 1, ref_next, env.mask) & env.mask[:, _ROOT_Z]
     if not down.any():
