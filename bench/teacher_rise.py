@@ -27,7 +27,7 @@ from mhc_core.sim.actions import ActionMap, rising_rows  # noqa: E402
 from mhc_core.sim.env import MHCEnv  # noqa: E402
 from mhc_core.training.checkpoint import load_policy  # noqa: E402
 from mhc_core.training.config import TrainConfig  # noqa: E402
-from mhc_core.training.distill import teacher_view  # noqa: E402
+from mhc_core.training.distill import teacher_view, translate  # noqa: E402
 
 
 def fallen_env(cfg: TrainConfig, mask_preset: str, n: int, seed: int) -> MHCEnv:
@@ -55,8 +55,7 @@ def rise(cfg: TrainConfig, mask_preset: str, view: str, n: int, steps: int, seed
             a = teacher.act_mean(seen).clamp(-1, 1).numpy()
         ref, dof_vel = env.action_inputs(velocity=True)
         down = env.is_fallen(env.state)
-        targets = teacher_map.targets(a, ref, masks, dof_vel, down)
-        labels = env.action_map.actions_for(targets, ref, env.mask, dof_vel, clip=False, down=down)
+        labels = translate(a, teacher_map, env.action_map, ref, dof_vel, masks, env.mask, down, clip=False)
         given = env.mask[:, env.action_map.dof]
         if env.cfg.actions.absolute_when_down:  # those rows' entries are read in the absolute mapping
             given = given & ~rising_rows(down, ref, env.mask)[:, None]

@@ -82,8 +82,6 @@ def narrowed(obs: np.ndarray, mask: np.ndarray) -> np.ndarray:
     steps = (obs.shape[1] - PROPRIO_SIZE - OBS_STEP) // OBS_STEP
     keep = np.asarray(mask, bool)[:, OBS_INDEX]
     out = obs.copy()
-    window = out[:, PROPRIO_SIZE:PROPRIO_SIZE + steps * OBS_STEP].reshape(len(out), steps, OBS_STEP)
-    window *= keep[:, None, :]
-    out[:, PROPRIO_SIZE:PROPRIO_SIZE + steps * OBS_STEP] = window.reshape(len(out), -1)
+    out[:, PROPRIO_SIZE:PROPRIO_SIZE + steps * OBS_STEP] *= np.tile(keep, steps)
     out[:, PROPRIO_SIZE + steps * OBS_STEP:] = keep
     return out

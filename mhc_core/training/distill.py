@@ -203,10 +203,20 @@ class Teachers:
             self._maps[mapping] = ActionMap(env.model, mapping)
         ref_next, dof_vel = env.action_inputs(velocity=True)
         ref_next, dof_vel, mask = ref_next[rows], dof_vel[rows], env.mask[rows]
-        down = env.is_fallen(env.state)[rows]
-        seen = mask if seen is None else seen
-        targets = self._maps[mapping].targets(np.clip(actions, -1.0, 1.0), ref_next, seen, dof_vel, down)  # as its env would
-        return env.action_map.actions_for(targets, ref_next, mask, dof_vel, down=down)
+        reads_down = mapping.absolute_when_down or self.student_actions.absolute_when_down
+        down = env.is_fallen(env.state)[rows] if reads_down else None
+        return translate(actions, self._maps[mapping], env.action_map, ref_next, dof_vel,
+                         mask if seen is None else seen, mask, down)
+
+
+def translate(actions: np.ndarray, teacher_map: ActionMap, student_map: ActionMap, ref_next: np.ndarray,
+              dof_vel: np.ndarray, seen: np.ndarray, mask: np.ndarray, down: np.ndarray | None,
+              clip: bool = True) -> np.ndarray:
+    """A teacher's actions under `teacher_map`, the directive seen through masks `seen`, as its env
+    would take them -> the student's actions under `student_map` and its own masks `mask` with the
+    same PD targets (beyond +-1 where out of reach unless `clip`); `down` where a mapping reads it."""
+    targets = teacher_map.targets(np.clip(actions, -1.0, 1.0), ref_next, seen, dof_vel, down)
+    return student_map.actions_for(targets, ref_next, mask, dof_vel, clip=clip, down=down)
 
 
 _ROOT_Z = LAYOUT.slices["root_z"].start
