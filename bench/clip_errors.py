@@ -4,7 +4,8 @@
 
 The Stage-1 clip check's rollout (`mhc_core.evaluation.stage1.track_clip`, seed 0) and its
 failed-frame rule (`metrics.failed_frames`: a body more than 1 m off): per clip, the failed frames
-and the body furthest off in each, each body's mean error (mm), and every second the pelvis height
+and the body furthest off in each, the frames whose pose is down (poses.fallen_poses; simulated
+and clip), each body's mean error (mm), and every second the pelvis height
 (simulated, clip) and the root's horizontal error.
 """
 from __future__ import annotations
@@ -18,6 +19,7 @@ import numpy as np
 from mhc_core.evaluation.metrics import failed_frames
 from mhc_core.evaluation.stage1 import track_clip
 from mhc_core.executor import MHCExecutor
+from mhc_core.sim.poses import fallen_poses
 from mhc_core.skeleton import BODY_NAMES
 
 
@@ -27,6 +29,8 @@ def clip_errors(ex: MHCExecutor, name: str) -> dict:
     failed = failed_frames(body, g)
     every = max(1, round(1.0 / ex.control_dt))
     return {"clip": name, "frames": len(err), "failed_frames": int(failed.sum()),
+            "down_frames": np.flatnonzero(fallen_poses(body)).tolist(),
+            "clip_down_frames": np.flatnonzero(fallen_poses(g)).tolist(),
             "worst_body_when_failed": dict(Counter(BODY_NAMES[i] for i in err[failed].argmax(axis=1))),
             "mean_error_mm": {b: round(1000 * float(err[:, i].mean())) for i, b in enumerate(BODY_NAMES)},
             "per_second": [{"t_s": round((k + 1) * ex.control_dt, 2), "pelvis_m": round(float(body[k, 0, 2]), 2),

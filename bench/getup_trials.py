@@ -7,7 +7,7 @@ checkpoint. Not a test.
 Each seed draws `n` fallen poses and runs `mhc eval stage1`'s get-up check on them (a standing
 joystick directive for 5 s, or `seconds`; up: the pelvis above 0.7 m in a pose that is not down, at
 some step). `got_up` counts those, `up_by_s` those up by each whole second (a slow get-up and one
-stuck in a crouch differ there); `ended_up` counts the trials whose last pose is not down (env.fallen_poses;
+stuck in a crouch differ there); `ended_up` counts the trials whose last pose is not down (poses.fallen_poses;
 until session 10 it asked only for the head env.HEAD_OVER_PELVIS above the pelvis, which a humanoid
 folded over on feet, sword and shield does not have).
 

@@ -57,9 +57,9 @@ def main() -> None:
         with torch.inference_mode():
             taught, acted = teacher.act_mean(o).numpy(), student.act_mean(o).numpy()
         ref_next, dof_vel = env.action_inputs(velocity=True)
-        fallen = env.is_fallen(env.state)
-        targets = teacher_map.targets(np.clip(taught, -1.0, 1.0), ref_next, env.mask, dof_vel, fallen)
-        outside = np.stack([np.abs(m.actions_for(targets, ref_next, env.mask, dof_vel, clip=False, down=fallen)) > 1.0
+        down = env.down_for_actions(ref_next)
+        targets = teacher_map.targets(np.clip(taught, -1.0, 1.0), ref_next, env.mask, dof_vel, down)
+        outside = np.stack([np.abs(m.actions_for(targets, ref_next, env.mask, dof_vel, clip=False, down=down)) > 1.0
                             for m in student_maps.values()])  # (scales, N, nu)
         for i in np.flatnonzero(~env.down):
             kind = env.labels[i].split("+")[0]

@@ -25,7 +25,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 from mhc_core.directives.builders import joystick  # noqa: E402
 from mhc_core.evaluation.rollout import policy_actions  # noqa: E402
 from mhc_core.executor import MHCExecutor  # noqa: E402
-from mhc_core.sim.env import up_again  # noqa: E402
+from mhc_core.sim.poses import up_again  # noqa: E402
 from mhc_core.training.distill import DistillConfig, Teachers, raise_root_heights  # noqa: E402
 
 STEPS = 150  # the check's 5 s

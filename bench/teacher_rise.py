@@ -54,7 +54,7 @@ def rise(cfg: TrainConfig, mask_preset: str, view: str, n: int, steps: int, seed
         with torch.no_grad():
             a = teacher.act_mean(seen).clamp(-1, 1).numpy()
         ref, dof_vel = env.action_inputs(velocity=True)
-        down = env.is_fallen(env.state)
+        down = env.down_for_actions(ref)
         labels = translate(a, teacher_map, env.action_map, ref, dof_vel, masks, env.mask, down, clip=False)
         given = env.mask[:, env.action_map.dof]
         if env.cfg.actions.absolute_when_down:  # those rows' entries are read in the absolute mapping

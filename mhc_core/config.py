@@ -111,11 +111,14 @@ def _coerce(typ, value):
 def _read(path: Path) -> tuple[object, yaml.Node | None]:
     """(data, node) of one YAML file; the node's marks carry the file's name."""
     try:
-        text = path.read_text()
-        stream = io.StringIO(text)
+        stream = io.StringIO(path.read_text())
         stream.name = str(path)
-        node = yaml.compose(stream)
-        data = yaml.safe_load(text)
+        loader = yaml.SafeLoader(stream)  # one parse for both: safe_load is get_single_node + construct_document
+        try:
+            node = loader.get_single_node()
+            data = None if node is None else loader.construct_document(node)
+        finally:
+            loader.dispose()
     except FileNotFoundError:
         raise ConfigError(f"{path}: no such config file") from None
     except yaml.YAMLError as exc:

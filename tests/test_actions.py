@@ -85,32 +85,47 @@ def test_the_velocity_cap_clips_the_lead_and_must_be_positive(model):
 
 def test_absolute_when_down_reads_a_humanoid_downs_actions_in_ases_mapping(model):
     """actions.absolute_when_down: a row down under a directive that is up gets the absolute mapping
-    on every DoF, given or not; a row up, or down under a directive lying down itself, keeps the
+    on every DoF, given or not; a row up, down under a directive lying down itself, or down under a
+    directive whose own body positions make a pose down (a slash's hand at the ground) keeps the
     residual around the directive's angles; actions_for inverts either."""
     cfg = ActionConfig(residual_scale=1.0, velocity_target=True, absolute_when_down=True)
     m = ActionMap(model, cfg)
     residual = ActionMap(model, ActionConfig(residual_scale=1.0, velocity_target=True))
     absolute = ActionMap(model, ActionConfig(mode="absolute"))
     rng = np.random.default_rng(0)
-    ref = np.zeros((4, LAYOUT.size), np.float32)
-    ref[:, DOF] = rng.uniform(-0.5, 0.5, (4, DOF.stop - DOF.start))
-    ref[:, LAYOUT.slices["root_z"]] = 0.7
+    ref = np.repeat(clip("Idle_Ready").values[:1], 5, axis=0)  # a standing pose's body positions
+    ref[:, DOF] = rng.uniform(-0.5, 0.5, (5, DOF.stop - DOF.start))
     ref[3, LAYOUT.slices["root_z"]] = 0.2  # a directive on the ground itself (a fall clip's)
-    mask = np.stack([preset("full"), preset("full"), preset("root"), preset("full")])
-    vel = rng.uniform(-2, 2, (4, DOF.stop - DOF.start)).astype(np.float32)
-    a = rng.uniform(-1, 1, (4, model.nu)).astype(np.float32)
-    down = np.array([True, False, True, True])
+    ref[4] = clip("Atk_SlashDown").values[30]  # pelvis 0.55 m, a hand within 0.15 m of the ground
+    mask = np.stack([preset("full"), preset("full"), preset("root"), preset("full"), preset("full")])
+    vel = rng.uniform(-2, 2, (5, DOF.stop - DOF.start)).astype(np.float32)
+    a = rng.uniform(-1, 1, (5, model.nu)).astype(np.float32)
+    down = np.array([True, False, True, True, True])
     t = m.targets(a, ref, mask, vel, down)
+    want = residual.targets(a, ref, mask, vel)
     np.testing.assert_allclose(t[0], absolute.targets(a, ref, mask, vel)[0], atol=1e-6)
-    np.testing.assert_allclose(t[1], residual.targets(a, ref, mask, vel)[1], atol=1e-6)
-    np.testing.assert_allclose(t[2], residual.targets(a, ref, mask, vel)[2], atol=1e-6)  # nothing given: the same
-    np.testing.assert_allclose(t[3], residual.targets(a, ref, mask, vel)[3], atol=1e-6)  # held around its pose
-    assert np.abs(t[0] - residual.targets(a, ref, mask, vel)[0]).max() > 0.1
+    np.testing.assert_allclose(t[1:], want[1:], atol=1e-6)  # up; nothing given; lying; a pose down
+    assert np.abs(t[0] - want[0]).max() > 0.1
     np.testing.assert_allclose(m.actions_for(t, ref, mask, vel, down=down), a, atol=1e-5)
     with pytest.raises(ValueError, match="which humanoids are down"):
         m.targets(a, ref, mask, vel)
     with pytest.raises(ValueError, match="absolute_when_down needs actions.mode 'residual'"):
         ActionConfig(mode="absolute", absolute_when_down=True)
+    for bad in (-0.1, 1.5, float("nan")):
+        with pytest.raises(ValueError, match="rise_gap must be a height"):
+            ActionConfig(absolute_when_down=True, rise_gap=bad)
+
+
+def test_a_directive_pose_is_down_by_the_bodies_its_mask_gives():
+    """poses.directive_pose_down reads the body heights the mask gives: Atk_SlashDown's frames 29-31
+    are down in full and not down through its root channels alone; a standing clip's never."""
+    from mhc_core.sim.poses import directive_pose_down
+
+    slash, idle = clip("Atk_SlashDown").values, clip("Idle_Ready").values
+    full = np.broadcast_to(preset("full"), slash.shape)
+    assert np.flatnonzero(directive_pose_down(slash, full)).tolist() == [29, 30, 31]
+    assert not directive_pose_down(slash, np.broadcast_to(preset("root"), slash.shape)).any()
+    assert not directive_pose_down(idle, np.broadcast_to(preset("full"), idle.shape)).any()
 
 
 def test_the_env_passes_which_humanoids_are_down_to_the_mapping():
@@ -135,4 +150,34 @@ def test_the_env_passes_which_humanoids_are_down_to_the_mapping():
     env.action_map.targets = lambda *args: seen.append(args[-1]) or targets(*args)
     env.step(np.zeros((2, env.model.nu), np.float32))
     assert seen[0].tolist() == [True, False]
+    env.close()
+
+
+def test_rise_gap_leaves_a_humanoid_down_near_its_directives_height_residual():
+    """actions.rise_gap: the mapping reads a humanoid down as down only while its pelvis lies more
+    than the gap below its directive's pelvis height (a slash brushing the ground at the clip's own
+    height stays residual); a directive without a height leaves it down at any depth."""
+    import dataclasses
+
+    from mhc_core import config as config_io
+    from mhc_core.paths import REPO_ROOT
+    from mhc_core.sim.env import MHCEnv
+    from mhc_core.sim.fallen import FallenPool
+    from mhc_core.training.config import TrainConfig
+
+    smoke = config_io.load(TrainConfig, REPO_ROOT / "configs" / "smoke.yaml").env
+    actions = dataclasses.replace(smoke.actions, absolute_when_down=True, rise_gap=0.05)
+    env = MHCEnv(dataclasses.replace(smoke, n_envs=3, actions=actions))
+    env.reset()
+    q, v = FallenPool.get(env.model, env.cfg.physics).sample(np.random.default_rng(0), (0.0, 0.0))
+    env.place(np.arange(3), np.repeat(q[None], 3, 0), np.repeat(v[None], 3, 0))
+    pelvis = env.state.body_pos[:, 0, 2]
+    ref = np.zeros((3, LAYOUT.size), np.float32)
+    z = LAYOUT.slices["root_z"].start
+    ref[:, z] = pelvis + np.array([0.3, 0.02, 0.0])
+    env.mask[:] = preset("root")
+    env.mask[2, z] = False
+    env.mask[2, LAYOUT.slices["global_pos"]] = False  # no pelvis height given at all
+    assert env.is_fallen(env.state).all()
+    assert env.down_for_actions(ref).tolist() == [True, False, True]
     env.close()

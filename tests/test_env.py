@@ -52,7 +52,7 @@ def test_pd_held_standing_pose_stays_up_for_5s(lib):
 def test_a_pose_folded_over_with_the_head_below_the_pelvis_is_down(lib):
     """The pose the shipped checkpoint's get-ups ended in: pelvis at standing height, propped on the
     sword and shield (which may touch the ground), the head 0.2 m below the pelvis."""
-    from mhc_core.sim.env import FALL_HEIGHT, PELVIS_FALLEN, fallen_poses
+    from mhc_core.sim.poses import FALL_HEIGHT, PELVIS_FALLEN, fallen_poses
     from mhc_core.skeleton import BODY_INDEX
 
     standing = lib.features[lib.index("Idle_Ready")].body_pos[0].copy()
@@ -66,7 +66,7 @@ def test_a_pose_folded_over_with_the_head_below_the_pelvis_is_down(lib):
 
 
 def test_no_clip_that_does_not_fall_has_its_head_below_the_fall_rule(lib):
-    from mhc_core.sim.env import HEAD_OVER_PELVIS
+    from mhc_core.sim.poses import HEAD_OVER_PELVIS
     from mhc_core.skeleton import BODY_INDEX
 
     for name, f in zip(lib.names, lib.features):
@@ -189,7 +189,7 @@ def _lying_on_the_back(standing: np.ndarray) -> np.ndarray:
 def test_upright_is_one_for_clip_frames_and_low_on_the_ground(lib):
     """The get-up term: ~1 for any standing clip frame, low folded over or lying, and 1 whatever
     the pose when the directive's pelvis lies down (a fall clip's frame)."""
-    from mhc_core.sim.env import fallen_poses
+    from mhc_core.sim.poses import fallen_poses
     from mhc_core.sim.rewards import directive_lies_down, upright
     from mhc_core.skeleton import BODY_INDEX
 

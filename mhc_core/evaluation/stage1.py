@@ -21,7 +21,7 @@ from mhc_core.directives.layout import LAYOUT
 from mhc_core.directives.masks import preset
 from mhc_core.evaluation.metrics import episode_metrics
 from mhc_core.executor import MHCExecutor
-from mhc_core.sim.env import fallen_poses, up_again
+from mhc_core.sim.poses import fallen_poses, up_again
 from mhc_core.skeleton import BODY_INDEX
 
 ROOT_FOLLOW_CLIPS = ("WalkForward01", "WalkLeft01", "WalkBackward01", "RunForward")
@@ -192,7 +192,7 @@ def walk_forward(checkpoint=None, speed: float = 0.6, seconds: float = 5.0) -> d
 
 
 def _getup(ex: MHCExecutor, seed: int, seconds: float = 5.0, directive=None) -> dict:
-    """Up: the pelvis above 0.7 m in a pose that is not down (env.fallen_poses: the head above
+    """Up: the pelvis above 0.7 m in a pose that is not down (poses.fallen_poses: the head above
     the pelvis, nothing but the feet and props on the ground) at some step within `seconds` (the
     check's 5 s), under `directive` (None: the check's standing joystick). Each case also says when
     it first was up (`first_up_s`, None if never) and whether the last pose is not down

@@ -18,6 +18,7 @@ import numpy as np
 from mhc_core.directives.layout import LAYOUT
 from mhc_core.rotations import wrap_angle
 from mhc_core.sim.character import original_joint_limits
+from mhc_core.sim.poses import directive_pose_down
 from mhc_core.sim.rewards import directive_lies_down
 from mhc_core.skeleton import JOINT_BODIES
 
@@ -36,14 +37,23 @@ class ActionConfig:
     # change Euler branch (x and z jump by about pi, forced by the joint ranges) the central
     # difference reads 30-47 rad/s and would lead the target 3-4.7 rad past the flip.
     velocity_cap: float | None = None
-    # A humanoid down (env.fallen_poses, at the state the action is taken in) under a directive that
-    # does not lie down itself (rewards.directive_lies_down at the coming step) gets ASE's absolute
-    # mapping on every DoF, its directive's angles given or not: its way up needs PD targets far from
-    # a standing directive's angles. The get-up teacher's labels read in a residual_scale 1.0
+    # A humanoid down (poses.fallen_poses, at the state the action is taken in; below its directive
+    # by rise_gap) under a directive that is up (actions.rising_rows at the coming step) gets ASE's
+    # absolute mapping on every DoF, its directive's angles given or not: its way up needs PD targets
+    # far from a standing directive's angles. The get-up teacher's labels read in a residual_scale 1.0
     # mapping under a standing clip lie beyond +-1 in 23% of their entries, and those clipped
     # labels raise none of 16 (`python bench/teacher_rise.py CONFIG --clips Idle_Ready`). Where the
     # directive lies down too (a fall clip on the ground) the residual around its pose holds it.
     absolute_when_down: bool = False
+    # How far (m) the pelvis of a humanoid down must lie below its directive's pelvis height for
+    # absolute_when_down to read it in the absolute mapping; None: any depth. A slash that brushes
+    # the ground is down for 2 steps near the clip's own pelvis height: read at once in the absolute
+    # mapping, step 60's snapshot 200 leapt 0.4 m up there (Atk_SlashDown's failed frames 37 of 69,
+    # the clip check allows 6; `python bench/clip_errors.py --checkpoint CK Atk_SlashDown`). A rule
+    # on the state the policy observes (pelvis and directive heights), so that the mapping an action
+    # is read in can be told from what it sees; step 61 waited 5 steps down instead (history it
+    # does not see) and is not kept.
+    rise_gap: float | None = None
 
     def __post_init__(self):
         if self.mode not in ("residual", "absolute"):
@@ -52,15 +62,19 @@ class ActionConfig:
             raise ValueError("actions.velocity_target needs actions.mode 'residual' (the directive's angles as PD targets)")
         if self.absolute_when_down and self.mode != "residual":
             raise ValueError("actions.absolute_when_down needs actions.mode 'residual' (absolute is absolute throughout)")
+        if self.rise_gap is not None and not 0.0 <= self.rise_gap < 1.0:
+            raise ValueError(f"actions.rise_gap must be a height in [0, 1) m or null, got {self.rise_gap}")
         if self.velocity_cap is not None and not self.velocity_cap > 0:
             raise ValueError(f"actions.velocity_cap must be a positive speed in rad/s or null, got {self.velocity_cap}")
 
 
 def rising_rows(down: np.ndarray, ref_next: np.ndarray, mask: np.ndarray) -> np.ndarray:
-    """(N,) the humanoids down whose directive rows ref_next do not lie down themselves: those that
+    """(N,) the humanoids down whose directive rows ref_next are up: not lying down (root height)
+    and, where body positions are given, not a pose down either (poses.directive_pose_down: a slash
+    that takes a hand to the ground, a fall on its way down or up). These are the rows that
     actions.absolute_when_down reads in the absolute mapping, and distill.down_view shows the
-    get-up teacher through another mask."""
-    return np.asarray(down, bool) & ~directive_lies_down(ref_next, mask)
+    get-up teacher through another mask; a humanoid down under a directive down follows it."""
+    return np.asarray(down, bool) & ~directive_lies_down(ref_next, mask) & ~directive_pose_down(ref_next, mask)
 
 
 def directive_dof_velocity(ref_before: np.ndarray, ref_after: np.ndarray, dt: float) -> np.ndarray:

@@ -22,40 +22,13 @@ from mhc_core.sim.character import PhysicsConfig, build_model
 from mhc_core.sim.fallen import FallenPool, rising_frames
 from mhc_core.sim.observations import OBS_STEP, PROPRIO_SIZE, directive_window, proprioception
 from mhc_core.sim.physics import BatchedPhysics, BodyState
-from mhc_core.sim.rewards import RewardConfig, directive_lies_down, energy_cost, term_scales, tracking_reward, upright
-from mhc_core.skeleton import BODY_INDEX, BODY_NAMES
+from mhc_core.sim.poses import fallen_poses, up_again
+from mhc_core.sim.rewards import (RewardConfig, directive_lies_down, directive_pelvis_height, energy_cost, term_scales,
+                                  tracking_reward, upright)
 
-# Bodies allowed on the ground: feet, and the props' frames (the sword's is at its tip).
-GROUND_OK = ("right_foot", "left_foot", "sword", "shield")
-PELVIS_FALLEN = 0.35  # m: lying or sitting; the data's deepest crouch keeps the pelvis near 0.5
-FALL_HEIGHT = {name: (0.3 if name == "head" else 0.15) for name in BODY_NAMES if name not in GROUND_OK}
-# m: the head at least this far above the pelvis, or the humanoid is down. Without it, a body
-# folded over on all fours (pelvis at standing height, head 0.2 m below it, propped on the sword
-# and shield, which may touch the ground) passed for standing: all 8 of the shipped checkpoint's
-# get-up trials in `mhc eval stage1` end that way. Every frame of the 82 clips that do not fall
-# keeps the head 0.22 m or more above the pelvis.
-HEAD_OVER_PELVIS = 0.1
 STANDING = joystick(0.0, 0.0, seconds=10.0)  # fallen_stand_prob's directive, placed at each start
 FALLEN_STAND_LABEL = "joystick:stand"
-GOT_UP_PELVIS = 0.7  # m: up again after a fallen start, the pelvis above this in a pose not down
-_FALL_IDS = np.array([BODY_INDEX[b] for b in FALL_HEIGHT])
-_FALL_H = np.array(list(FALL_HEIGHT.values()))
-_HEAD = BODY_INDEX["head"]
 _DRIFT_FIELDS = np.array([LAYOUT.slices[f].start for f in ("root_xy", "root_linvel", "global_pos")])
-
-
-def up_again(body_pos: np.ndarray, fallen: np.ndarray) -> np.ndarray:
-    """Whether each pose (..., 17, 3), down or not by `fallen` (fallen_poses'), counts as up after
-    a fall: not down, the pelvis above GOT_UP_PELVIS."""
-    return ~fallen & (body_pos[..., 0, 2] > GOT_UP_PELVIS)
-
-
-def fallen_poses(body_pos: np.ndarray) -> np.ndarray:
-    """Whether each pose (..., 17, 3 world body positions) is down: a body other than the feet
-    and props near the ground, the pelvis low, or the head not above the pelvis."""
-    z = body_pos[..., 2]
-    low_body = (z[..., _FALL_IDS] < _FALL_H).any(axis=-1)
-    return low_body | (z[..., 0] < PELVIS_FALLEN) | (z[..., _HEAD] < z[..., 0] + HEAD_OVER_PELVIS)
 
 
 @dataclass(frozen=True)
@@ -345,6 +318,16 @@ class MHCEnv:
     def is_fallen(self, s: BodyState) -> np.ndarray:
         return fallen_poses(s.body_pos)
 
+    def down_for_actions(self, ref_next: np.ndarray) -> np.ndarray:
+        """(N,) the humanoids down now, their pelvis more than actions.rise_gap below the pelvis
+        height of their directive rows ref_next (N, D) where set: those the action mapping reads
+        under absolute_when_down (where their directive is up: actions.rising_rows)."""
+        down = self.is_fallen(self.state)
+        if self.cfg.actions.rise_gap is None:
+            return down
+        gap = directive_pelvis_height(ref_next, self.mask) - self.state.body_pos[:, 0, 2]
+        return down & (gap > self.cfg.actions.rise_gap)
+
     def drifted(self, s: BodyState, ref: np.ndarray) -> np.ndarray:
         """Whether each humanoid is further from its directive's given positions than allowed."""
         out = np.empty(self.n, bool)
@@ -357,7 +340,7 @@ class MHCEnv:
     def step(self, actions: np.ndarray) -> StepOutput:
         actions = np.clip(np.asarray(actions, np.float32), -1.0, 1.0)
         ref_next, dof_vel = self.action_inputs(self.cfg.actions.velocity_target)
-        down = self.is_fallen(self.state) if self.cfg.actions.absolute_when_down else None
+        down = self.down_for_actions(ref_next) if self.cfg.actions.absolute_when_down else None
         ctrl = self.action_map.targets(actions, ref_next, self.mask, dof_vel, down)
         blown = self.physics.step(ctrl)
         if blown.any():  # detect, reset, report: the state is unusable, the episode ends as a failure

@@ -53,7 +53,7 @@ class RewardConfig:
     # pelvis loses reward (the height term halves 17 cm off). upright() pays for raising the head
     # whatever the pelvis does.
     w_upright: float = 0.0
-    # False: a humanoid down (env.fallen_poses) while its directive stands scores no tracking reward,
+    # False: a humanoid down (poses.fallen_poses) while its directive stands scores no tracking reward,
     # so that down, upright() alone slopes the way up. With w_upright 0.3 the folded pose scores 0.07
     # instead of 0.19 (under a root directive: the height term's 0.125 and 0.3 x upright()'s 0.22),
     # below kneeling on the fall clips' way up (upright() 0.45-0.7: 0.13-0.21); standing scores
@@ -153,12 +153,17 @@ _ROOT_Z = LAYOUT.slices["root_z"].start
 _PELVIS_GLOBAL_Z = LAYOUT.slices["global_pos"].start + 2  # body 0's z
 
 
+def directive_pelvis_height(ref: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """(N,) each directive row's pelvis height: its root height where given, else its pelvis's
+    global position where given, else inf. (Masked values are zero: read unmasked, a directive
+    without root height would always be lying down.)"""
+    return np.where(mask[:, _ROOT_Z], ref[:, _ROOT_Z], np.where(mask[:, _PELVIS_GLOBAL_Z], ref[:, _PELVIS_GLOBAL_Z], np.inf))
+
+
 def directive_lies_down(ref: np.ndarray, mask: np.ndarray) -> np.ndarray:
-    """(N,) whether each directive row puts the pelvis below UPRIGHT_EXEMPT_BELOW: its root height
-    where given, else its pelvis's global position where given, else no. (Masked values are zero:
-    read unmasked, a directive without root height would always be lying down.)"""
-    z = np.where(mask[:, _ROOT_Z], ref[:, _ROOT_Z], np.where(mask[:, _PELVIS_GLOBAL_Z], ref[:, _PELVIS_GLOBAL_Z], np.inf))
-    return z < UPRIGHT_EXEMPT_BELOW
+    """(N,) whether each directive row puts the pelvis below UPRIGHT_EXEMPT_BELOW (where it gives
+    a pelvis height at all)."""
+    return directive_pelvis_height(ref, mask) < UPRIGHT_EXEMPT_BELOW
 
 
 def energy_cost(actions: np.ndarray, prev_actions: np.ndarray, torque: np.ndarray, cfg: RewardConfig) -> np.ndarray:

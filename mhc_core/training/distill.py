@@ -30,8 +30,9 @@ from mhc_core.directives.layout import LAYOUT
 from mhc_core.directives.masks import PRESETS, preset
 from mhc_core.motion.clip import short_name
 from mhc_core.sim.actions import ActionConfig, ActionMap, rising_rows
-from mhc_core.sim.env import GOT_UP_PELVIS, EnvConfig, MHCEnv
+from mhc_core.sim.env import EnvConfig, MHCEnv
 from mhc_core.sim.observations import directive_root_heights, narrowed
+from mhc_core.sim.poses import GOT_UP_PELVIS
 from mhc_core.training.checkpoint import CheckpointError, load_policy, world_differences
 from mhc_core.training.networks import ActorCritic
 
@@ -182,31 +183,36 @@ class Teachers:
         teacher's mapping differs, or where `masks` (N, D: the mask each row's teacher saw the
         directive through, teacher_view's; None: the student's) differs from the student's."""
         out = torch.empty(len(obs), self.walk.n_actions)
+        inputs = None  # what the mappings read at this state, once for every route translated
         for k in np.unique(route):
             rows = route == k
             a = self.by_route[int(k)].act_mean(obs if rows.all() else obs[torch.from_numpy(rows)])
             seen = None if masks is None or env is None else masks[rows]
             other_view = seen is not None and not np.array_equal(seen, env.mask[rows])
-            if self.actions_by_route[k] != self.student_actions or other_view:
-                a = torch.from_numpy(self._translate(a.numpy(), self.actions_by_route[k], env, rows, seen))
+            mapping = self.actions_by_route[k]
+            if mapping != self.student_actions or other_view:
+                if env is None:
+                    raise ValueError(f"a teacher with env.actions {mapping} labels for a student with "
+                                     f"{self.student_actions}: label() needs the env to translate its actions")
+                if inputs is None:
+                    ref_next, dof_vel = env.action_inputs(velocity=True)
+                    inputs = ref_next, dof_vel, env.down_for_actions(ref_next)
+                a = torch.from_numpy(self._translate(a.numpy(), mapping, env, rows, inputs, seen))
             out[torch.from_numpy(rows)] = a
         return out
 
-    def _translate(self, actions: np.ndarray, mapping: ActionConfig, env: MHCEnv | None, rows: np.ndarray,
-                   seen: np.ndarray | None = None) -> np.ndarray:
+    def _translate(self, actions: np.ndarray, mapping: ActionConfig, env: MHCEnv, rows: np.ndarray,
+                   inputs: tuple[np.ndarray, np.ndarray, np.ndarray], seen: np.ndarray | None = None) -> np.ndarray:
         """Teacher actions under `mapping`, given with the directive seen through masks `seen` (the
-        student's where None) -> the student's actions with the same PD targets."""
-        if env is None:
-            raise ValueError(f"a teacher with env.actions {mapping} labels for a student with {self.student_actions}: "
-                             "label() needs the env to translate its actions")
+        student's where None) -> the student's actions with the same PD targets; `inputs`: every
+        row's (ref_next, dof_vel, down_for_actions) at this state."""
         if mapping not in self._maps:
             self._maps[mapping] = ActionMap(env.model, mapping)
-        ref_next, dof_vel = env.action_inputs(velocity=True)
-        ref_next, dof_vel, mask = ref_next[rows], dof_vel[rows], env.mask[rows]
+        ref_next, dof_vel, down = (x[rows] for x in inputs)
+        mask = env.mask[rows]
         reads_down = mapping.absolute_when_down or self.student_actions.absolute_when_down
-        down = env.is_fallen(env.state)[rows] if reads_down else None
         return translate(actions, self._maps[mapping], env.action_map, ref_next, dof_vel,
-                         mask if seen is None else seen, mask, down)
+                         mask if seen is None else seen, mask, down if reads_down else None)
 
 
 def translate(actions: np.ndarray, teacher_map: ActionMap, student_map: ActionMap, ref_next: np.ndarray,
@@ -252,8 +258,9 @@ def teacher_view(obs: torch.Tensor, route: np.ndarray, env: MHCEnv, rise_height:
     # Only where the directive is up and gives its height (actions.rising_rows: lying down itself, a
     # fall clip on the ground, a directive's pose is the one to keep). The get-up teacher's rows are
     # env.down's: on the ground now, or a fallen start not up yet; actions.absolute_when_down reads
-    # only the first in the absolute mapping, so a start off the ground but not up keeps the residual
-    # mapping (its labels clipped where out of reach) while the teacher goes on rising.
+    # only the first in the absolute mapping (and of those, under actions.rise_gap, only the ones well
+    # below their directive: env.down_for_actions), so the rest keep the residual mapping (their
+    # labels clipped where out of reach) while the teacher goes on rising.
     ref_next, _ = env.action_inputs(velocity=False)
     down = rising_rows(route == 1, ref_next, env.mask) & env.mask[:, _ROOT_Z]
     if not down.any():
