@@ -23,7 +23,7 @@ from tqdm import trange
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 
 from mhc_core import config as config_io  # noqa: E402
-from mhc_core.sim.actions import ActionMap, rising_rows  # noqa: E402
+from mhc_core.sim.actions import ActionMap  # noqa: E402
 from mhc_core.sim.env import MHCEnv  # noqa: E402
 from mhc_core.training.checkpoint import load_policy  # noqa: E402
 from mhc_core.training.config import TrainConfig  # noqa: E402
@@ -56,9 +56,7 @@ def rise(cfg: TrainConfig, mask_preset: str, view: str, n: int, steps: int, seed
         ref, dof_vel = env.action_inputs(velocity=True)
         down = env.down_for_actions(ref)
         labels = translate(a, teacher_map, env.action_map, ref, dof_vel, masks, env.mask, down, clip=False)
-        given = env.mask[:, env.action_map.dof]
-        if env.cfg.actions.absolute_when_down:  # those rows' entries are read in the absolute mapping
-            given = given & ~rising_rows(down, ref, env.mask)[:, None]
+        given = env.action_map.residual_dofs(ref, env.mask, down)  # rising rows' are read absolute
         clipped += int((np.abs(labels) > 1)[given].sum())
         entries += int(given.sum())
         obs = torch.from_numpy(env.step(np.clip(labels, -1, 1)).obs)

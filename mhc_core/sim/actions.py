@@ -121,16 +121,22 @@ class ActionMap:
         actions = (targets - base) / scale
         return (np.clip(actions, -1.0, 1.0) if clip else actions).astype(np.float32)
 
-    def _base_and_scale(self, ref_next: np.ndarray, mask: np.ndarray, dof_velocity: np.ndarray | None,
-                        down: np.ndarray | None = None):
-        """targets = base + scale * actions, each (N, DoFs)."""
-        if self.cfg.mode == "absolute":
-            return np.broadcast_to(self.offset, (len(ref_next), len(self.offset))), self.scale
+    def residual_dofs(self, ref_next: np.ndarray, mask: np.ndarray, down: np.ndarray | None = None) -> np.ndarray:
+        """(N, DoFs) the entries the residual mapping reads around the directive's angles: the DoFs
+        the mask gives, but none of a row rising (actions.rising_rows) under absolute_when_down."""
         given = mask[:, self.dof]
         if self.cfg.absolute_when_down:
             if down is None:
                 raise ValueError("actions.absolute_when_down: the mapping needs which humanoids are down")
             given = given & ~rising_rows(down, ref_next, mask)[:, None]
+        return given
+
+    def _base_and_scale(self, ref_next: np.ndarray, mask: np.ndarray, dof_velocity: np.ndarray | None,
+                        down: np.ndarray | None = None):
+        """targets = base + scale * actions, each (N, DoFs)."""
+        if self.cfg.mode == "absolute":
+            return np.broadcast_to(self.offset, (len(ref_next), len(self.offset))), self.scale
+        given = self.residual_dofs(ref_next, mask, down)
         base = ref_next[:, self.dof]
         if self.cfg.velocity_target:
             if dof_velocity is None:

@@ -30,11 +30,10 @@ def up_again(body_pos: np.ndarray, fallen: np.ndarray) -> np.ndarray:
     return ~fallen & (body_pos[..., 0, 2] > GOT_UP_PELVIS)
 
 
-def fallen_poses(body_pos: np.ndarray, given: np.ndarray | None = None) -> np.ndarray:
+def fallen_poses(body_pos: np.ndarray) -> np.ndarray:
     """Whether each pose (..., 17, 3 world body positions) is down: a body other than the feet
-    and props near the ground, the pelvis low, or the head not above the pelvis. With `given`
-    (..., 17 bool), only the bodies given are read: a rule needing a body not given does not fire."""
-    return _fallen_heights(body_pos[..., 2], np.ones(body_pos.shape[:-1], bool) if given is None else given)
+    and props near the ground, the pelvis low, or the head not above the pelvis."""
+    return _fallen_heights(body_pos[..., 2])
 
 
 def directive_pose_down(ref: np.ndarray, mask: np.ndarray) -> np.ndarray:
@@ -45,8 +44,14 @@ def directive_pose_down(ref: np.ndarray, mask: np.ndarray) -> np.ndarray:
     return _fallen_heights(ref[:, _GLOBAL_Z], np.asarray(mask[:, _GLOBAL_Z], bool))
 
 
-def _fallen_heights(z: np.ndarray, given: np.ndarray) -> np.ndarray:
-    low_body = (given[..., _FALL_IDS] & (z[..., _FALL_IDS] < _FALL_H)).any(axis=-1)
-    pelvis_low = given[..., 0] & (z[..., 0] < PELVIS_FALLEN)
-    head_low = given[..., 0] & given[..., _HEAD] & (z[..., _HEAD] < z[..., 0] + HEAD_OVER_PELVIS)
-    return low_body | pelvis_low | head_low
+def _fallen_heights(z: np.ndarray, given: np.ndarray | None = None) -> np.ndarray:
+    """fallen_poses' rules on body heights z (..., 17); with `given` (..., 17 bool) a rule needing a
+    body not given does not fire. (None: every body given, without the masking: the env's hot path.)"""
+    low_body = z[..., _FALL_IDS] < _FALL_H
+    pelvis_low = z[..., 0] < PELVIS_FALLEN
+    head_low = z[..., _HEAD] < z[..., 0] + HEAD_OVER_PELVIS
+    if given is not None:
+        low_body &= given[..., _FALL_IDS]
+        pelvis_low &= given[..., 0]
+        head_low &= given[..., 0] & given[..., _HEAD]
+    return low_body.any(axis=-1) | pelvis_low | head_low
