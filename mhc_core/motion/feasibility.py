@@ -1,0 +1,86 @@
+"""Whether a clip's motion is one a physical body can make, as far as gravity says: nothing pulls
+a humanoid toward the ground, so its centre of mass (CoM) can fall no faster than free fall.
+
+Mocap of a fall onto a mat breaks that (the mat, the performer's hands on it, marker slip): where
+the clip's CoM accelerates downward beyond g, any simulated humanoid lags it, by at least how far
+the clip's CoM drops below a body falling freely from the same height and speed. The Stage-1 clip
+check counts a frame failed when a body is 1 m off (evaluation/metrics.py), so such a lag in the
+CoM, turned into a backward fall's swing of the limbs and the sword, costs frames no tracker can
+win back. Measured on the converted qpos with MuJoCo's own masses (mj_comPos), not the bodies' origins.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+G = 9.81  # m/s^2
+
+
+def com_heights(model: mujoco.MjModel, qpos: np.ndarray) -> np.ndarray:
+    """(T,) the height of the whole body's centre of mass in each frame of qpos (T, nq)."""
+    data = mujoco.MjData(model)
+    out = np.empty(len(qpos))
+    for t, q in enumerate(qpos):
+        data.qpos[:] = q
+        mujoco.mj_kinematics(model, data)
+        mujoco.mj_comPos(model, data)
+        out[t] = data.subtree_com[0, 2]  # the world body's subtree: every body, the world massless
+    return out
+
+
+def vertical_acceleration(z: np.ndarray, fps: float, window: int = 3) -> np.ndarray:
+    """(T,) the second difference of z (m/s^2), averaged over `window` frames (a double difference
+    of 30 Hz mocap is noisy: one frame's marker jitter of a millimetre is 1.8 m/s^2); the first
+    and last frames repeat their neighbours'."""
+    if len(z) < 3:
+        return np.zeros(len(z))
+    acc = np.diff(z, 2) * fps ** 2
+    if window > 1:
+        acc = np.convolve(acc, np.ones(window) / window, mode="same")
+    return np.concatenate([acc[:1], acc, acc[-1:]])
+
+
+def free_fall_gap(z: np.ndarray, fps: float) -> tuple[float, int, int]:
+    """The most (m) the CoM heights z (T,) drop below a body falling freely from the height and
+    vertical speed they have at some frame, before they are back above its path: (gap, that
+    frame, the frame of the gap). No smoothing: the start's speed is a central difference."""
+    best = (0.0, 0, 0)
+    t = np.arange(len(z)) / fps
+    for s in range(1, len(z) - 1):
+        v0 = (z[s + 1] - z[s - 1]) * fps / 2
+        gap = z[s] + v0 * t[:len(z) - s] - 0.5 * G * t[:len(z) - s] ** 2 - z[s:]
+        behind = np.flatnonzero(gap[1:] < 0)
+        end = behind[0] + 1 if len(behind) else len(gap)
+        k = int(gap[:end].argmax())
+        if gap[k] > best[0]:
+            best = (float(gap[k]), s, s + k)
+    return best
+
+
+@dataclass(frozen=True)
+class Feasibility:
+    clip: str
+    frames: int
+    max_down_acc_g: float  # the largest downward CoM acceleration, in g (1.0: free fall), smoothed
+    free_fall_gap_m: float  # free_fall_gap: how far the clip's CoM outruns a free fall
+    gap_frames: tuple[int, int]  # the free fall's start and the frame of the gap
+    tolerance_m: float
+
+    @property
+    def feasible(self) -> bool:
+        return self.free_fall_gap_m <= self.tolerance_m
+
+    def row(self) -> dict:
+        return {"clip": self.clip, "frames": self.frames, "feasible": self.feasible,
+                "free_fall_gap_m": round(self.free_fall_gap_m, 3), "gap_frames": list(self.gap_frames),
+                "max_down_acc_g": round(self.max_down_acc_g, 2)}
+
+
+def clip_feasibility(name: str, z: np.ndarray, fps: float, tolerance_m: float = 0.05, window: int = 3) -> Feasibility:
+    """Clip `name`'s CoM heights z (T,) against free fall: feasible where they never outrun it by
+    more than tolerance_m (mocap jitter and the conversion's residue are a few millimetres)."""
+    down = -vertical_acceleration(z, fps, window) / G
+    gap, start, worst = free_fall_gap(z, fps)
+    return Feasibility(name, len(z), float(down.max()) if len(z) else 0.0, gap, (start, worst), tolerance_m)
