@@ -20,7 +20,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 import numpy as np  # noqa: E402
 
 from mhc_core.motion.clip import short_name  # noqa: E402
-from mhc_core.motion.feasibility import G, clip_feasibility, com_heights, free_fall_gap  # noqa: E402
+from mhc_core.motion.feasibility import G, com_heights, free_fall_gap, library_feasibility  # noqa: E402
 from mhc_core.motion.library import load_library  # noqa: E402
 from mhc_core.sim.character import PhysicsConfig, build_model  # noqa: E402
 
@@ -28,16 +28,9 @@ from mhc_core.sim.character import PhysicsConfig, build_model  # noqa: E402
 PLOT_DEFAULT = ("Fall_Backward", "Fall_Left", "Fall_Right")
 
 
-def _heights(clips: tuple[str, ...] | None):
-    lib = load_library(clips)
-    model = build_model(PhysicsConfig())
-    return lib, [com_heights(model, feats.qpos) for feats in lib.features]
-
-
 def scan(clips: tuple[str, ...] | None = None, tolerance: float = 0.05, window: int = 3) -> list[dict]:
     """clip_feasibility's row for each of `clips` (None: all 87)."""
-    lib, heights = _heights(clips)
-    return [clip_feasibility(name, z, lib.fps, tolerance, window).row() for name, z in zip(lib.names, heights)]
+    return [f.row() for f in library_feasibility(load_library(clips), None, tolerance, window).values()]
 
 
 def plot(clips: tuple[str, ...], path: str) -> None:
@@ -47,7 +40,9 @@ def plot(clips: tuple[str, ...], path: str) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    lib, heights = _heights(clips)
+    lib = load_library(clips)
+    model = build_model(PhysicsConfig())
+    heights = [com_heights(model, feats.qpos) for feats in lib.features]
     fig, axes = plt.subplots(1, len(clips), figsize=(4.5 * len(clips), 3.4), squeeze=False)
     for ax, name, z in zip(axes[0], lib.names, heights):
         gap, start, worst = free_fall_gap(z, lib.fps)

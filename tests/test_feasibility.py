@@ -45,3 +45,16 @@ def test_the_fall_clips_outrun_free_fall_and_standing_does_not():
     for fall in (back, left):
         assert not fall["feasible"] and fall["free_fall_gap_m"] > 0.4 and fall["max_down_acc_g"] > 1.5
         assert 20 < fall["gap_frames"][0] < fall["gap_frames"][1] < 60  # the drop, before the get-up
+
+
+def test_the_report_splits_imitation_by_feasibility():
+    from mhc_core.evaluation.report import _feasibility_table
+
+    cases = [{"case": "RL_Avatar_Idle_Ready_Motion", "mpjpe_mm": 50.0, "success": True},
+             {"case": "RL_Avatar_Fall_Backward_Motion", "mpjpe_mm": 400.0, "success": False},
+             {"case": "RL_Avatar_Fall_Left_Motion", "mpjpe_mm": 300.0, "success": True}]
+    res = {"": {"imitation": {"controller": {"name": "x/ck.pt", "kind": "policy"}, "cases": cases}}}
+    lines = _feasibility_table(res)
+    assert lines[2].endswith("can follow (CoM within 5 cm of free fall): 1 | 50.0 | 1.000 |")
+    assert lines[3].endswith("falling faster than free fall: 2 | 350.0 | 0.500 |")
+    assert _feasibility_table({}) == ["(no imitation results)"]

@@ -106,6 +106,30 @@ def _group_table(res, suite: str, groups: list[str], title: str) -> list[str]:
     return lines
 
 
+def _feasibility_table(res, suite: str = "imitation") -> list[str]:
+    """`suite`'s clips split by whether their centre of mass ever outruns a free fall
+    (motion/feasibility.py): a physical humanoid lags such a clip whatever its controller."""
+    from mhc_core.motion.feasibility import library_feasibility
+    from mhc_core.motion.library import load_library
+
+    rows = [(tag, res[tag][suite]) for tag in sorted(res) if suite in res[tag]]
+    if not rows:
+        return [f"(no {suite} results)"]
+    feasible = {name: f.feasible for name, f in library_feasibility(load_library()).items()}
+    lines = ["| Clips | " + " | ".join(f"{controller_label(t, res[t])} MPJPE (mm) | success" for t, _ in rows) + " |",
+             "|" + "---|" * (1 + 2 * len(rows))]
+    for title, want in (("a body can follow (CoM within 5 cm of free fall)", True),
+                        ("falling faster than free fall", False)):
+        cells, n = [], 0
+        for _, r in rows:
+            cases = [c for c in r["cases"] if feasible.get(c["case"]) is want]
+            n = len(cases)
+            cells += [_fmt(np.mean([c["mpjpe_mm"] for c in cases]) if cases else None, ".1f"),
+                      _fmt(np.mean([c["success"] for c in cases]) if cases else None, ".3f")]
+        lines.append(f"| {title}: {n} | " + " | ".join(cells) + " |")
+    return lines
+
+
 def _figure6(res, d: Path) -> list[str]:
     import matplotlib
 
@@ -226,6 +250,10 @@ def write_report(d: str | Path, videos: bool = True, video_seconds: float = 4.0,
     L += [f"![{f}]({f})" for f in figs] + [""]
     L += _group_table(res, "complete-channels", list(CHANNEL_MASKS), "Channel mask") + [""]
     L += _group_table(res, "complete-joints", [joint_group(f) for f in JOINT_FRACTIONS], "Masked joints") + [""]
+    L += ["## Imitation by whether a physical body can follow the clip", "",
+          "A clip whose centre of mass drops faster than free fall (`python bench/clip_feasibility.py`) is one no "
+          "simulated humanoid keeps up with, whatever its controller.", ""]
+    L += _feasibility_table(res) + [""]
     L += ["## Sub-groups of catch-up and held-out", ""]
     L += _group_table(res, "catchup", ["pose", "fallen"], "Start") + [""]
     L += _group_table(res, "heldout", ["single", "paired"], "Held-out case") + [""]

@@ -84,3 +84,15 @@ def clip_feasibility(name: str, z: np.ndarray, fps: float, tolerance_m: float = 
     down = -vertical_acceleration(z, fps, window) / G
     gap, start, worst = free_fall_gap(z, fps)
     return Feasibility(name, len(z), float(down.max()) if len(z) else 0.0, gap, (start, worst), tolerance_m)
+
+
+def library_feasibility(lib, model: mujoco.MjModel | None = None, tolerance_m: float = 0.05,
+                        window: int = 3) -> dict[str, Feasibility]:
+    """clip_feasibility of every clip of MotionLibrary `lib`, by clip name (model: the character's
+    MuJoCo model, built when not given)."""
+    if model is None:
+        from mhc_core.sim.character import PhysicsConfig, build_model
+
+        model = build_model(PhysicsConfig())
+    return {name: clip_feasibility(name, com_heights(model, feats.qpos), lib.fps, tolerance_m, window)
+            for name, feats in zip(lib.names, lib.features)}
