@@ -4,7 +4,7 @@
 
 The Stage-1 clip check's rollout (`mhc_core.evaluation.stage1.track_clip`, seed 0) and its
 failed-frame rule (`metrics.failed_frames`: a body more than 1 m off): per clip, the failed frames
-and the body furthest off in each, the frames whose pose is down (poses.fallen_poses; simulated
+(and their runs, [first, last]) and the body furthest off in each, the frames whose pose is down (poses.fallen_poses; simulated
 and clip), each body's mean error (mm), and every second the pelvis height
 (simulated, clip) and the root's horizontal error.
 """
@@ -23,12 +23,18 @@ from mhc_core.sim.poses import fallen_poses
 from mhc_core.skeleton import BODY_NAMES
 
 
+def _runs(flags: np.ndarray) -> list[list[int]]:
+    """[first, last] of each run of True in flags."""
+    edges = np.diff(np.concatenate([[0], flags.astype(np.int8), [0]]))
+    return [[a, b - 1] for a, b in zip(np.flatnonzero(edges == 1).tolist(), np.flatnonzero(edges == -1).tolist())]
+
+
 def clip_errors(ex: MHCExecutor, name: str) -> dict:
     body, g = track_clip(ex, name)
     err = np.linalg.norm(body - g, axis=-1)  # (T, 17) m
     failed = failed_frames(body, g)
     every = max(1, round(1.0 / ex.control_dt))
-    return {"clip": name, "frames": len(err), "failed_frames": int(failed.sum()),
+    return {"clip": name, "frames": len(err), "failed_frames": int(failed.sum()), "failed_runs": _runs(failed),
             "down_frames": np.flatnonzero(fallen_poses(body)).tolist(),
             "clip_down_frames": np.flatnonzero(fallen_poses(g)).tolist(),
             "worst_body_when_failed": dict(Counter(BODY_NAMES[i] for i in err[failed].argmax(axis=1))),

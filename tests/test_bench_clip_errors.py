@@ -16,6 +16,8 @@ def test_clip_errors_agree_with_the_clip_checks_rollout():
     m = episode_metrics(body, g, ex.control_dt)
     assert report["failed_frames"] == round(m.failed_fraction * len(body))
     assert sum(report["worst_body_when_failed"].values()) == report["failed_frames"]
+    failed = np.flatnonzero(np.linalg.norm(body - g, axis=-1).max(axis=1) > 1.0)
+    assert [f for a, b in report["failed_runs"] for f in range(a, b + 1)] == failed.tolist()
     assert list(report["mean_error_mm"]) == list(BODY_NAMES)
     err = np.linalg.norm(body - g, axis=-1)
     assert report["mean_error_mm"]["sword"] == round(1000 * float(err[:, BODY_NAMES.index("sword")].mean()))
