@@ -1,12 +1,12 @@
 """Whether a clip's motion is one a physical body can make, as far as gravity says: nothing pulls
 a humanoid toward the ground, so its centre of mass (CoM) can fall no faster than free fall.
 
-Mocap of a fall onto a mat breaks that (the mat, the performer's hands on it, marker slip): where
-the clip's CoM accelerates downward beyond g, any simulated humanoid lags it, by at least how far
-the clip's CoM drops below a body falling freely from the same height and speed. The Stage-1 clip
-check counts a frame failed when a body is 1 m off (evaluation/metrics.py), so such a lag in the
-CoM, turned into a backward fall's swing of the limbs and the sword, costs frames no tracker can
-win back. Measured on the converted qpos with MuJoCo's own masses (mj_comPos), not the bodies' origins.
+Mocap does not always keep to that. Where a clip's CoM drops faster, a simulated humanoid lags it,
+by at least how far the clip's CoM drops below a body falling freely from the same height and
+speed, unless it starts down earlier than the clip. The Stage-1 clip check fails a frame where a
+body is 1 m off (evaluation/metrics.py): such a lag of the CoM, with the swing of the limbs and the
+sword that comes with it, costs frames. Measured on the converted qpos with MuJoCo's own masses
+(mj_comPos), not the bodies' origins.
 """
 from __future__ import annotations
 
