@@ -6,7 +6,7 @@ a summary line. Not a test.
     python bench/clip_feasibility.py [CLIP ...] [--tolerance 0.05] [--window 3] [--plot PNG]
 
 --plot draws each named clip's CoM height with the free fall it outruns most (the clips named, or
-the three falls of the Stage-1 clip check and the training configs).
+the three fall clips).
 """
 from __future__ import annotations
 
@@ -20,7 +20,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 import numpy as np  # noqa: E402
 
 from mhc_core.motion.clip import short_name  # noqa: E402
-from mhc_core.motion.feasibility import G, com_heights, free_fall_gap, library_feasibility  # noqa: E402
+from mhc_core.motion.feasibility import com_heights, free_fall_from, free_fall_gap, library_feasibility  # noqa: E402
 from mhc_core.motion.library import load_library  # noqa: E402
 from mhc_core.sim.character import PhysicsConfig, build_model  # noqa: E402
 
@@ -47,10 +47,9 @@ def plot(clips: tuple[str, ...], path: str) -> None:
     for ax, name, z in zip(axes[0], lib.names, heights):
         gap, start, worst = free_fall_gap(z, lib.fps)
         t = np.arange(len(z)) / lib.fps
-        v0 = (z[start + 1] - z[start - 1]) * lib.fps / 2
-        tf = t[start:worst + 8] - t[start]
+        shown = min(worst + 8, len(z)) - start
         ax.plot(t, z, label="clip's CoM")
-        ax.plot(t[start:worst + 8], z[start] + v0 * tf - 0.5 * G * tf ** 2, "--", label="free fall from it")
+        ax.plot(t[start:start + shown], free_fall_from(z, lib.fps, start, shown), "--", label="free fall from it")
         ax.vlines(t[worst], z[worst], z[worst] + gap, colors="red", label=f"outruns it by {gap:.2f} m")
         ax.set(title=short_name(name), xlabel="s", ylabel="CoM height (m)", ylim=(-0.1, 1.3))
         ax.legend(fontsize=8)

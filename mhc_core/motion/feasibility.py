@@ -42,15 +42,20 @@ def vertical_acceleration(z: np.ndarray, fps: float, window: int = 3) -> np.ndar
     return np.concatenate([acc[:1], acc, acc[-1:]])
 
 
+def free_fall_from(z: np.ndarray, fps: float, start: int, n: int) -> np.ndarray:
+    """(n,) the heights of a body falling freely from z[start] at z's vertical speed there (a
+    central difference, no smoothing), from frame `start` on."""
+    v0 = (z[start + 1] - z[start - 1]) * fps / 2
+    t = np.arange(n) / fps
+    return z[start] + v0 * t - 0.5 * G * t ** 2
+
+
 def free_fall_gap(z: np.ndarray, fps: float) -> tuple[float, int, int]:
-    """The most (m) the CoM heights z (T,) drop below a body falling freely from the height and
-    vertical speed they have at some frame, before they are back above its path: (gap, that
-    frame, the frame of the gap). No smoothing: the start's speed is a central difference."""
+    """The most (m) the CoM heights z (T,) drop below a free fall from some frame
+    (free_fall_from), before they are back above its path: (gap, that frame, the frame of the gap)."""
     best = (0.0, 0, 0)
-    t = np.arange(len(z)) / fps
     for s in range(1, len(z) - 1):
-        v0 = (z[s + 1] - z[s - 1]) * fps / 2
-        gap = z[s] + v0 * t[:len(z) - s] - 0.5 * G * t[:len(z) - s] ** 2 - z[s:]
+        gap = free_fall_from(z, fps, s, len(z) - s) - z[s:]
         behind = np.flatnonzero(gap[1:] < 0)
         end = behind[0] + 1 if len(behind) else len(gap)
         k = int(gap[:end].argmax())
