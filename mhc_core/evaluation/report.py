@@ -115,10 +115,12 @@ def _feasibility_table(res, suite: str = "imitation") -> list[str]:
     rows = [(tag, res[tag][suite]) for tag in sorted(res) if suite in res[tag]]
     if not rows:
         return [f"(no {suite} results)"]
-    feasible = {name: f.feasible for name, f in library_feasibility(load_library()).items()}
+    clips = library_feasibility(load_library())
+    feasible = {name: f.feasible for name, f in clips.items()}
+    tolerance_cm = 100 * next(iter(clips.values())).tolerance_m
     lines = ["| Clips | " + " | ".join(f"{controller_label(t, res[t])} MPJPE (mm) | success" for t, _ in rows) + " |",
              "|" + "---|" * (1 + 2 * len(rows))]
-    for title, want in (("a body can follow (CoM within 5 cm of free fall)", True),
+    for title, want in ((f"a body can follow (CoM within {tolerance_cm:.0f} cm of free fall)", True),
                         ("falling faster than free fall", False)):
         cells, n = [], 0
         for _, r in rows:
