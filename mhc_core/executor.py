@@ -160,11 +160,22 @@ class MHCExecutor:
         self._step[i] = 0
         self._finish[i] = min(d.playing_length, self.env.length[i])  # the step clip_finished fires at
 
-    def execute_batch(self, directives: list[Directive], duration: float) -> list[StepResult]:
+    def execute_batch(self, directives: list[Directive], duration: float,
+                      action_offsets: np.ndarray | None = None) -> list[StepResult]:
         """Each humanoid follows its directive for `duration` s. Passing the same directive object
-        again continues it where it was; a new object starts it from its first step."""
+        again continues it where it was; a new object starts it from its first step.
+        `action_offsets` (steps, n, actions), when given, is added to the policy's action means step
+        by step (a search around the controller: mhc_core/training/sampling_search.py)."""
         if len(directives) != self.n:
             raise ValueError(f"execute_batch needs {self.n} directives, got {len(directives)}")
+        steps = max(1, int(round(duration / self.control_dt)))
+        if action_offsets is not None:
+            want = (steps, self.n, self.env.model.nu)
+            if np.shape(action_offsets) != want:
+                raise ValueError(f"execute_batch: action_offsets must have shape {want} (steps, humanoids, "
+                                 f"actions) for {duration} s, got {np.shape(action_offsets)}")
+            if not np.isfinite(action_offsets).all():
+                raise ValueError("execute_batch: action_offsets holds NaN or infinity")
         for i, d in enumerate(directives):
             if d is not self._given[i]:
                 keep = self._step[i] if _continues(d, self._given[i]) else None
@@ -172,13 +183,14 @@ class MHCExecutor:
                 if keep is not None:  # same clip part, new joystick part: play on
                     self._step[i] = self.env.t[i] = min(keep, self.env.length[i])
                 self._given[i] = d
-        steps = max(1, int(round(duration / self.control_dt)))
         events = [set() for _ in range(self.n)]
         from mhc_core.evaluation.rollout import policy_actions
 
         obs = self.env.observe()
-        for _ in range(steps):
+        for k in range(steps):
             actions = policy_actions(self.model, obs)
+            if action_offsets is not None:
+                actions = actions + np.asarray(action_offsets[k], np.float32)
             if self.action_noise > 0:
                 actions = actions + self.action_noise * self._noise_rng.standard_normal(actions.shape).astype(np.float32)
             out = self.env.step(actions)

@@ -239,6 +239,51 @@ def test_a_clip_teacher_labels_full_episodes_on_its_clips_that_are_not_down(tmp_
         DistillConfig(clip_teachers={clip: ("Taunt_Roar",)})
 
 
+def test_a_trajectory_teacher_labels_its_clips_full_episodes_down_or_not_by_frame(tmp_path):
+    """distill.trajectory_teachers: rows of "full" episodes on its clip at a frame its offsets cover
+    take its controller's action plus that frame's offset, clipped to [-1, 1], down or not."""
+    from mhc_core.training.trajectory_teacher import TrajectoryTeacher
+
+    walk, getup, base = (str(_teacher(tmp_path / f"{n}.pt", seed)) for n, seed in (("w", 1), ("g", 2), ("b", 3)))
+    offsets = np.linspace(-1.5, 1.5, 10 * N_ACTIONS, dtype=np.float32).reshape(10, N_ACTIONS)
+    from mhc_core.training.trajectory_teacher import file_sha256
+
+    path = TrajectoryTeacher("Fall_Backward", base, offsets, {"failed_frames": 3}, file_sha256(base)).save(
+        tmp_path / "fall.npz")
+    cfg = DistillConfig(walk_teacher=walk, getup_teacher=getup, trajectory_teachers=(str(path),))
+    teachers = Teachers(cfg, SMOKE.env)
+    assert teachers.needs_clips and teachers.needs_frames
+    episodes = ["full", "full", "full", "full+joints", "full", "full"]
+    clips = ["RL_Avatar_Fall_Backward_Motion", "Fall_Backward", "Fall_Backward", "Fall_Backward", "Fall_Left",
+             "Fall_Backward"]
+    frames = np.array([0, 9, 4, 4, 4, 10])
+    down = np.array([False, True, False, False, True, False])
+    route = teachers.route(down, episodes, clips, frames)
+    assert route.tolist() == [2, 2, 2, 0, 1, 0]  # past its last frame (10): the others' again
+    obs = torch.randn(6, SMOKE.env.obs_size)
+    labels = teachers.label(obs, route, frames=frames)
+    with torch.no_grad():
+        own = load_policy(base)[0].act_mean(obs)
+    for row, frame in ((0, 0), (1, 9), (2, 4)):
+        expect = (own[row] + torch.from_numpy(offsets[frame])).clamp(-1, 1)
+        assert torch.allclose(labels[row], expect, atol=1e-6), row
+    with pytest.raises(ValueError, match="clip frame"):
+        teachers.route(down, episodes, clips)
+    _teacher(tmp_path / "b.pt", 5)  # another controller at the same path
+    with pytest.raises(CheckpointError, match="changed since the search"):
+        Teachers(cfg, SMOKE.env)
+    loaded = TrajectoryTeacher.load(path)
+    assert loaded.clip == "Fall_Backward" and loaded.meta == {"failed_frames": 3}
+    np.testing.assert_array_equal(loaded.offsets, offsets)
+    path.write_bytes(b"not an npz")
+    with pytest.raises(CheckpointError, match="fall.npz"):
+        TrajectoryTeacher.load(path)
+    with pytest.raises(CheckpointError, match="no trajectory teacher"):
+        TrajectoryTeacher.load(tmp_path / "missing.npz")
+    with pytest.raises(ValueError, match="NaN"):
+        TrajectoryTeacher("Fall_Backward", base, np.full((2, N_ACTIONS), np.nan))
+
+
 def test_a_distilling_run_routes_by_clip_through_the_env(tmp_path):
     cfg = _distill_cfg(tmp_path, iterations=1)
     clip = str(_teacher(tmp_path / "clip.pt", seed=4))
@@ -246,8 +291,8 @@ def test_a_distilling_run_routes_by_clip_through_the_env(tmp_path):
     trainer = DistillTrainer(cfg, tmp_path / "run")
     seen = []
     route = trainer.teachers.route
-    def spy(down, labels, clips=None):
-        seen.append((clips, route(down, labels, clips)))
+    def spy(down, labels, clips=None, frames=None):
+        seen.append((clips, route(down, labels, clips, frames)))
         return seen[-1][1]
     trainer.teachers.route = spy
     trainer.collect()

@@ -525,11 +525,11 @@ def test_an_episode_ended_by_drifting_says_so_with_its_clip(lib):
 
 def test_an_ending_episode_names_the_segment_holding_its_last_step(env):
     saved = env.segments[0], env.t[0]
-    env.segments[0] = (("A", 0), ("B", 10))
-    for t, expected in [(9, ("A", 9)), (10, ("B", 0)), (12, ("B", 2))]:
+    env.segments[0] = (("A", 0, 5), ("B", 10, -1))
+    for t, expected in [(9, ("A", 9, 14)), (10, ("B", 0, -1)), (12, ("B", 2, -1))]:
         env.t[0] = t
         clips, since = env.clip_segments(np.array([0]))
-        assert (clips[0], int(since[0])) == expected
+        assert (clips[0], int(since[0]), int(env.clip_frames(np.array([0]))[0])) == expected
     env.segments[0], env.t[0] = saved
 
 
@@ -539,10 +539,37 @@ def test_bank_entries_record_their_segments_and_resets_take_them(lib):
     env = MHCEnv(cfg, library=lib)
     env.reset()
     for entry in env.bank.segments:
-        labels, firsts = zip(*entry)
+        labels, firsts, frames = zip(*entry)
+        assert all(0 <= f < lib.clips[lib.index(label)].n_frames for label, f in zip(labels, frames))
         assert firsts[0] == 0 and list(firsts) == sorted(firsts) and firsts[-1] < 120 and len(entry) >= 3
         assert all(label in lib.names for label in labels)
     assert all(seg in env.bank.segments for seg in env.segments)
+    env.close()
+
+
+def test_clip_frames_name_the_clip_frame_each_directive_step_comes_from(lib):
+    """The root height (unchanged by an episode's rotation and placement) at each humanoid's
+    directive step is its clip's at the frame clip_frames names; a state saved before frames were
+    kept loads with them unknown."""
+    episode = dataclasses.replace(SMALL.episode, length=120, mplus_prob=0.0, mask_presets=("full",),
+                                  joint_mask_prob=0.0, segment_frames=(30, 60))
+    cfg = dataclasses.replace(SMALL, n_envs=4, bank_size=8, clips=("Atk_SlashLeft", "Fall_Backward"), episode=episode,
+                              terminate_on_fall=False, terminate_on_drift=False)
+    env = MHCEnv(cfg)
+    env.reset()
+    z = LAYOUT.slices["root_z"].start
+    for step in range(40):
+        clips, _ = env.clip_segments(np.arange(env.n))
+        frames = env.clip_frames(np.arange(env.n))
+        for i in range(env.n):
+            f = env.lib.features[env.lib.index(clips[i])]
+            assert frames[i] >= 0
+            assert env.values[i, env.t[i], z] == pytest.approx(f.root_pos[frames[i], 2], abs=1e-5)
+        env.step(np.zeros((env.n, 31), np.float32))
+    st = env.get_state()
+    st["segments"] = [tuple(seg[:2] for seg in segs) for segs in st["segments"]]
+    env.set_state(st)
+    assert (env.clip_frames(np.arange(env.n)) == -1).all()
     env.close()
 
 

@@ -31,6 +31,9 @@ class Directive:
     # The directives a combination was made of: the executor continues a combination whose
     # time-varying part is unchanged (a slash keeps playing while the joystick part is updated).
     parts: tuple = field(default=(), repr=False, compare=False)
+    # The frame of the motion it was made from at its step 0 (a slice of a clip from frame k: k):
+    # what a time-indexed teacher (distill.trajectory_teachers) reads the clip's time from.
+    first_frame: int = 0
 
     def __post_init__(self):
         values = np.asarray(self.values)
@@ -91,7 +94,8 @@ class Directive:
     def slice(self, start: int, stop: int) -> "Directive":
         q = None if self.qpos is None else self.qpos[start:stop]
         v = None if self.qvel is None else self.qvel[start:stop]
-        return dataclasses.replace(self, values=self.values[start:stop], qpos=q, qvel=v)
+        return dataclasses.replace(self, values=self.values[start:stop], qpos=q, qvel=v,
+                                   first_frame=self.first_frame + start)
 
 
 def values_from_features(f: MotionFeatures) -> np.ndarray:

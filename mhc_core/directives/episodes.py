@@ -170,17 +170,18 @@ class DirectiveBank:
         self.seeds = [int(s) for s in rng.integers(2**63, size=size)]
         self.table = np.empty((size, cfg.length, LAYOUT.size), np.float32)
         self.items: list[Directive] = [None] * size  # type: ignore[list-item]
-        # Each entry's segments as (clip label, first step): which clip an episode was on when it ended
-        self.segments: list[tuple[tuple[str, int], ...]] = [()] * size
+        # Each entry's segments as (clip label, first step, the clip's frame there): which clip an
+        # episode was on when it ended, and where in it (a time-indexed teacher's clock)
+        self.segments: list[tuple[tuple[str, int, int], ...]] = [()] * size
         self.lengths = np.full(size, cfg.length)  # each entry's steps (shorter under one_segment)
         for slot, seed in enumerate(self.seeds):
             self._fill(slot, seed)
 
-    def _make(self, seed: int) -> tuple[Directive, tuple[tuple[str, int], ...]]:
+    def _make(self, seed: int) -> tuple[Directive, tuple[tuple[str, int, int], ...]]:
         segments = sample_segments(self.source, np.random.default_rng(seed), self.cfg)
         starts = np.cumsum([0] + [s.length for s in segments[:-1]])
         return concatenate(segments).slice(0, self.cfg.length), tuple(
-            (s.label, int(t)) for s, t in zip(segments, starts))
+            (s.label, int(t), s.first_frame) for s, t in zip(segments, starts))
 
     def _fill(self, slot: int, seed: int) -> None:
         d, self.segments[slot] = self._make(seed)
@@ -253,5 +254,5 @@ class EpisodeStart:
     qvel0: np.ndarray  # (37,)
     slot: int = -1  # the bank entry whose rows place_rows places (lazily), else -1
     placement: np.ndarray | None = None  # (cos, sin, pivot x, pivot y) float32, with slot
-    segments: tuple[tuple[str, int], ...] = ()  # its clips as (label, first step)
+    segments: tuple[tuple[str, int, int], ...] = ()  # its clips as (label, first step, the clip's frame there)
     length: int | None = None  # its steps (None: the configured episode length)

@@ -136,7 +136,8 @@ class MHCEnv:
         self.prev_actions = np.zeros((self.n, self.model.nu), np.float32)
         self.path_xy = np.zeros((self.n, 2))  # where the directive's given root velocities lead (world xy)
         self.labels = [""] * self.n
-        self.segments: list[tuple[tuple[str, int], ...]] = [()] * self.n  # each episode's clips: (label, first step)
+        # each episode's clips: (label, first step, the clip's frame at that step; -1 unknown)
+        self.segments: list[tuple[tuple[str, int, int], ...]] = [()] * self.n
         self.episode_return = np.zeros(self.n)
         self.blowups = 0
         self._window = np.asarray(cfg.window)
@@ -180,7 +181,9 @@ class MHCEnv:
         self.physics.state[...] = st["physics"]
         self.physics._sensors[...] = st["sensors"]
         self.labels, self.blowups = list(st["labels"]), int(st["blowups"])
-        self.segments = list(st.get("segments", [()] * self.n))  # a state saved before segments were kept has none
+        # a state saved before segments were kept has none, one before their clip frames were kept
+        # has pairs: their frames are unknown
+        self.segments = [tuple((*seg, -1)[:3] for seg in segs) for segs in st.get("segments", [()] * self.n)]
         self.rng.bit_generator.state = st["rng"]
         self.bank.restore(st["bank_seeds"])
         self.state = self.physics.read()
@@ -191,7 +194,7 @@ class MHCEnv:
     def set_directive(self, i: int, d: Directive) -> None:
         """Give humanoid i a new directive, starting at its first step (does not move the humanoid)."""
         self._write_directive(i, d.values, d.mask, d.label)
-        self.segments[i] = ((d.label, 0),)
+        self.segments[i] = ((d.label, 0, d.first_frame),)
 
     def _write_directive(self, i: int, values: np.ndarray, mask: np.ndarray, label: str) -> None:
         L = min(len(values), self.max_len)
@@ -251,7 +254,7 @@ class MHCEnv:
         yaw = float(R.heading(R.from_wxyz(qpos[3:7])))
         d = place(STANDING, yaw, qpos[:2])
         self._write_directive(i, d.values, d.mask, FALLEN_STAND_LABEL)
-        self.segments[i] = ((FALLEN_STAND_LABEL, 0),)
+        self.segments[i] = ((FALLEN_STAND_LABEL, 0, 0),)
 
     def _place_rows(self, upto: np.ndarray) -> None:
         """Place every lazily drawn episode's rows up to (not including) upto[i]."""
@@ -271,11 +274,24 @@ class MHCEnv:
         tracked, or the next step tracks where the episode goes on."""
         clips, since = [], np.zeros(len(ids), np.int64)
         for k, i in enumerate(ids):
-            t = int(self.t[i])
-            label, first = next(((lb, f) for lb, f in reversed(self.segments[i]) if f <= t), ("", 0))
+            label, first, _ = self._segment_at(int(i))
             clips.append(label)
-            since[k] = t - first
+            since[k] = self.t[i] - first
         return clips, since
+
+    def clip_frames(self, ids: np.ndarray) -> np.ndarray:
+        """(len(ids),) the frame of its clip each humanoid's directive step t is (clip_segments'
+        segment), -1 where unknown (no clip, or a state saved before frames were kept)."""
+        out = np.full(len(ids), -1, np.int64)
+        for k, i in enumerate(ids):
+            _, first, frame = self._segment_at(int(i))
+            if frame >= 0:
+                out[k] = frame + self.t[i] - first
+        return out
+
+    def _segment_at(self, i: int) -> tuple[str, int, int]:
+        t = int(self.t[i])
+        return next((seg for seg in reversed(self.segments[i]) if seg[1] <= t), ("", 0, -1))
 
     def place(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray) -> None:
         """Put humanoids in given states (the executor's reset)."""

@@ -13,6 +13,10 @@ tracker such as checkpoints/clip_teacher.pt) labels the states of fully specifie
 "full", no joints masked: what such a teacher saw) while they are on one of its clips and not down.
 A teacher may map actions to PD targets otherwise than the student (env.actions: a clip teacher
 with actions.velocity_target, say): its label is then the student's action with the same PD targets.
+A trajectory teacher (`trajectory_teachers`: files of training/trajectory_teacher.py) labels the states of
+fully specified episodes on its clip, down or not, with its controller's action plus the offset the
+sampling search found for the clip frame the directive is at (the fall clips: their way down and
+back up on the clip's own clock, which no PPO teacher found).
 With `rise_height`, the walking teacher labels a fallen start that is off the ground but not standing
 yet, under a directive that stands, as if the directive asked for the pelvis at rise_height: what
 tasks/get_up_and_stand.fsm.yaml asks of the controller to stand up from the crouch it otherwise
@@ -35,6 +39,7 @@ from mhc_core.sim.observations import directive_root_heights, narrowed
 from mhc_core.sim.poses import GOT_UP_PELVIS
 from mhc_core.training.checkpoint import CheckpointError, load_policy, world_differences
 from mhc_core.training.networks import ActorCritic
+from mhc_core.training.trajectory_teacher import TrajectoryTeacher
 
 
 @dataclass(frozen=True)
@@ -46,6 +51,9 @@ class DistillConfig:
     label_teachers: dict[str, str] | None = None
     # checkpoint -> clips: a teacher for the states of "full" episodes on those clips, not down
     clip_teachers: dict[str, tuple[str, ...]] | None = None
+    # trajectory teacher files (bench/sampling_search.py): each labels the states of "full" episodes
+    # on its clip, down or not, by its controller plus the offset of the directive's clip frame
+    trajectory_teachers: tuple[str, ...] | None = None
     # m: the root height the walking teacher is shown for a fallen start off the ground but not up
     # yet, under a directive whose root height stands (given, >= GOT_UP_PELVIS); None: as given
     rise_height: float | None = None
@@ -67,7 +75,7 @@ class DistillConfig:
         return self.walk_teacher is not None
 
     def __post_init__(self):
-        for field in ("getup_teacher", "label_teachers", "clip_teachers"):
+        for field in ("getup_teacher", "label_teachers", "clip_teachers", "trajectory_teachers"):
             if getattr(self, field) and self.walk_teacher is None:
                 raise ValueError(f"distill.{field} needs distill.walk_teacher (which labels the other states)")
         if self.rise_height is not None and not GOT_UP_PELVIS < self.rise_height < 2.0:
@@ -145,39 +153,65 @@ class Teachers:
         on_clips = [(frozenset(map(short_name, clips)), *load_teacher(path, env_cfg, f"clip_teachers[{path!r}]"))
                     for path, clips in (cfg.clip_teachers or {}).items()]
         self.by_clips = [clips for clips, _, _ in on_clips]
+        self.trajectories = [TrajectoryTeacher.load(path) for path in cfg.trajectory_teachers or ()]
+        for t, path in zip(self.trajectories, cfg.trajectory_teachers or ()):
+            t.check_controller(path)
+        on_trajectory = [load_teacher(t.checkpoint, env_cfg, f"trajectory_teachers[{path!r}]")
+                         for t, path in zip(self.trajectories, cfg.trajectory_teachers or ())]
+        for t, path, (teacher, _) in zip(self.trajectories, cfg.trajectory_teachers or (), on_trajectory):
+            if t.offsets.shape[1] != teacher.n_actions:
+                raise CheckpointError(f"{path}: offsets of {t.offsets.shape[1]} actions for a controller of {teacher.n_actions}")
+        clips_named = [short_name(t.clip) for t in self.trajectories]
+        if len(set(clips_named)) != len(clips_named):
+            raise ValueError(f"distill.trajectory_teachers: two teachers for one clip ({clips_named})")
         # both indexed as route() numbers the teachers
-        self.by_route = [self.walk, self.getup, *(teacher for _, teacher, _ in labelled + on_clips)]
-        self.actions_by_route = [walk_actions, getup_actions, *(actions for _, _, actions in labelled + on_clips)]
+        self.by_route = [self.walk, self.getup, *(teacher for _, teacher, _ in labelled + on_clips),
+                         *(teacher for teacher, _ in on_trajectory)]
+        self.actions_by_route = [walk_actions, getup_actions, *(actions for _, _, actions in labelled + on_clips),
+                                 *(actions for _, actions in on_trajectory)]
+        self.first_trajectory_route = 2 + len(labelled) + len(on_clips)
         self.student_actions = env_cfg.actions
         self._maps: dict[ActionConfig, ActionMap] = {}
 
     @property
     def needs_clips(self) -> bool:
         """Whether route() needs each row's clip (MHCEnv.clip_segments)."""
-        return bool(self.by_clips)
+        return bool(self.by_clips) or self.needs_frames
 
-    def route(self, down: np.ndarray, labels: list[str], clips: list[str] | None = None) -> np.ndarray:
+    @property
+    def needs_frames(self) -> bool:
+        """Whether route() and label() need each row's clip frame (MHCEnv.clip_frames)."""
+        return bool(self.trajectories)
+
+    def route(self, down: np.ndarray, labels: list[str], clips: list[str] | None = None,
+              frames: np.ndarray | None = None) -> np.ndarray:
         """(N,) int: which teacher labels each row. 0 the walking teacher, 1 the get-up teacher
         (where `down`, when there is one), 2 + k the k-th label teacher (its episodes, not down),
-        then the clip teachers (rows of "full" episodes on their clips, not down)."""
+        then the clip teachers (rows of "full" episodes on their clips, not down), then the
+        trajectory teachers (rows of "full" episodes on their clip at a frame they cover, down or not)."""
         out = np.zeros(len(down), np.int64)
         for k, (prefix, _) in enumerate(self.by_label):
             hit = np.fromiter((lab.startswith(prefix) for lab in labels), bool, len(labels))
             out[hit & ~down & (out == 0)] = 2 + k
-        if self.by_clips:
-            if clips is None:
-                raise ValueError("Teachers.route: a clip teacher needs each row's clip (MHCEnv.clip_segments)")
-            full = np.fromiter((lab == "full" for lab in labels), bool, len(labels))
-            for k, teacher_clips in enumerate(self.by_clips):
-                hit = full & np.fromiter((short_name(c) in teacher_clips for c in clips), bool, len(clips))
-                out[hit & ~down & (out == 0)] = 2 + len(self.by_label) + k
+        full = np.fromiter((lab == "full" for lab in labels), bool, len(labels))
+        if self.needs_clips and clips is None:
+            raise ValueError("Teachers.route: a clip or trajectory teacher needs each row's clip (MHCEnv.clip_segments)")
+        for k, teacher_clips in enumerate(self.by_clips):
+            hit = full & np.fromiter((short_name(c) in teacher_clips for c in clips), bool, len(clips))
+            out[hit & ~down & (out == 0)] = 2 + len(self.by_label) + k
         if self.getup is not None:
             out[down] = 1
+        if self.trajectories:
+            if frames is None:
+                raise ValueError("Teachers.route: a trajectory teacher needs each row's clip frame (MHCEnv.clip_frames)")
+            for k, t in enumerate(self.trajectories):
+                on = np.fromiter((short_name(c) == short_name(t.clip) for c in clips), bool, len(clips))
+                out[full & on & (frames >= 0) & (frames < len(t.offsets))] = self.first_trajectory_route + k
         return out
 
     @torch.inference_mode()
     def label(self, obs: torch.Tensor, route: np.ndarray, env: MHCEnv | None = None,
-              masks: np.ndarray | None = None) -> torch.Tensor:
+              masks: np.ndarray | None = None, frames: np.ndarray | None = None) -> torch.Tensor:
         """Each row's teacher action mean, the teacher `route` (from route()) names, in the student's
         action mapping: `env` (the student's, at the state `obs` observes) is needed where a
         teacher's mapping differs, or where `masks` (N, D: the mask each row's teacher saw the
@@ -187,6 +221,11 @@ class Teachers:
         for k in np.unique(route):
             rows = route == k
             a = self.by_route[int(k)].act_mean(obs if rows.all() else obs[torch.from_numpy(rows)])
+            if k >= self.first_trajectory_route:
+                if frames is None:
+                    raise ValueError("Teachers.label: a trajectory teacher needs each row's clip frame")
+                offsets = self.trajectories[int(k) - self.first_trajectory_route].offsets_at(frames[rows])
+                a = (a + torch.from_numpy(offsets)).clamp(-1.0, 1.0)
             seen = None if masks is None or env is None else masks[rows]
             other_view = seen is not None and not np.array_equal(seen, env.mask[rows])
             mapping = self.actions_by_route[k]

@@ -275,12 +275,14 @@ class DistillTrainer(Trainer):
         for _ in range(self.cfg.ppo.steps_per_env):
             down = env.down  # on the ground, or a fallen start not up yet: the get-up teacher's
             clips = env.clip_segments(np.arange(env.n))[0] if self.teachers.needs_clips else None
-            route = self.teachers.route(down, env.labels, clips)
+            frames = env.clip_frames(np.arange(env.n)) if self.teachers.needs_frames else None
+            route = self.teachers.route(down, env.labels, clips, frames)
             down_steps += int(down.sum())
             own_steps += int((route >= 2).sum())
             seen, rows, masks = teacher_view(obs, route, env, self.cfg.distill.rise_height, self.cfg.distill.down_view)
             raised += int(rows.sum())
-            self.buffer.add(obs, self.teachers.label(seen, route, env, masks), torch.from_numpy(down), torch.from_numpy(rows))
+            self.buffer.add(obs, self.teachers.label(seen, route, env, masks, frames), torch.from_numpy(down),
+                            torch.from_numpy(rows))
             action, _ = self.model.act(obs)
             out = env.step(action.numpy())
             obs = torch.from_numpy(out.obs)

@@ -1,0 +1,111 @@
+"""Can the humanoid follow a fully specified clip by the paper's failed-frame rule at all? A
+sampling search around a controller (mhc_core/training/sampling_search.py, SAMCON-style) for action
+offsets that track the clip from its first pose. One JSON line per clip; with --out, a trajectory
+teacher file per clip (distill.trajectory_teachers). Not a test.
+
+    python bench/sampling_search.py Fall_Backward Fall_Left [--checkpoint CK] [--n 128] [--set sigma=0.6 ...] [--out DIR]
+
+`failed_frames` is the search's own rollout (its batch of humanoids); `replay_failed_frames` the
+same offsets replayed as the clip check runs (one humanoid: its fp32 actor takes another code path
+than a batch's, and a fall amplifies the difference); `noisy_failed_frames` the batch's humanoids
+replaying them with noise on the action means. The check passes a clip under 10% failed
+(`pass_limit` frames at most).
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import os
+import sys
+import time
+
+import numpy as np
+from tqdm import tqdm
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
+
+from mhc_core.executor import SHIPPED_CHECKPOINT, MHCExecutor  # noqa: E402
+from mhc_core.training.sampling_search import SearchConfig, failed_counts, replay, search  # noqa: E402
+from mhc_core.paths import REPO_ROOT  # noqa: E402
+from mhc_core.training.trajectory_teacher import TrajectoryTeacher, file_sha256  # noqa: E402
+
+
+def repo_relative(path: str) -> str:
+    """`path` relative to the repository (training configs name files from its root) where inside it."""
+    full = os.path.abspath(path)
+    inside = os.path.commonpath([full, str(REPO_ROOT)]) == str(REPO_ROOT)
+    return os.path.relpath(full, REPO_ROOT) if inside else full
+
+
+def parse_settings(pairs: list[str]) -> SearchConfig:
+    """KEY=VALUE pairs over SearchConfig's fields (numbers), with an error naming the bad one."""
+    fields = {f.name: f.type for f in dataclasses.fields(SearchConfig)}
+    kw = {}
+    for pair in pairs:
+        key, sep, value = pair.partition("=")
+        if not sep or key not in fields:
+            raise SystemExit(f"--set {pair!r}: expected KEY=VALUE with KEY one of {sorted(fields)}")
+        try:
+            kw[key] = int(value) if fields[key] in (int, "int") else float(value)
+        except ValueError:
+            raise SystemExit(f"--set {pair!r}: {key} needs a number") from None
+    try:
+        return SearchConfig(**kw)
+    except ValueError as exc:
+        raise SystemExit(f"--set: {exc}") from None
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("clips", nargs="+")
+    ap.add_argument("--checkpoint", default=None, help="the controller searched around (default: the shipped one)")
+    ap.add_argument("--n", type=int, default=128, help="humanoids sampled per window")
+    ap.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE", help="SearchConfig fields")
+    ap.add_argument("--out", default=None, help="a folder for the trajectory teacher files (CLIP.npz)")
+    ap.add_argument("--noise", type=float, default=0.02,
+                    help="std of the noise on the action means in the robustness rollouts (one per humanoid)")
+    args = ap.parse_args()
+    cfg = parse_settings(args.set)
+    checkpoint = args.checkpoint or str(SHIPPED_CHECKPOINT)
+    ex = MHCExecutor(checkpoint, n=args.n, seed=0, record=False)
+    ex.model.actor.bf16 = False  # the clip check's one humanoid runs its actor in fp32
+    one = MHCExecutor(checkpoint, n=1, seed=0, record=False)
+    for name in args.clips:
+        t0 = time.perf_counter()
+        bar = tqdm(desc=name, unit="step", leave=False)
+
+        def progress(pass_no, done, total, row, bar=bar):
+            bar.total = total * cfg.passes
+            bar.n = pass_no * total + done
+            bar.set_postfix(failed=row["failed_in_window"], cost=round(row["best_cost"], 1))
+            bar.refresh()
+
+        result = search(ex, name, cfg, progress)
+        bar.close()
+        again = failed_counts(replay(one, name, result.offsets))[0]
+        ex.perturb_actions(args.noise, seed=cfg.seed)
+        noisy = failed_counts(replay(ex, name, result.offsets))
+        ex.perturb_actions(0.0)
+        limit = int(np.ceil(0.1 * len(result.body_error))) - 1  # the most failed frames a pass allows
+        row = {"clip": name, "checkpoint": checkpoint, "n": args.n, "search": dataclasses.asdict(cfg),
+               "frames": len(result.body_error), "failed_frames": result.failed_frames,
+               "failed_runs": result.failed_runs,
+               "replay_failed_frames": int(again), "pass_limit": limit,
+               # the same offsets with noise on the action means: how narrow the found way is
+               "noisy_failed_frames": {"sigma": args.noise, "rollouts": len(noisy),
+                                       "quartiles": [int(q) for q in np.percentile(noisy, [25, 50, 75])],
+                                       "passing": int((noisy <= limit).sum())},
+               "mean_body_error_mm": round(1000 * float(result.body_error.mean()), 1),
+               "wall_s": round(time.perf_counter() - t0, 1)}
+        if args.out:
+            path = os.path.join(args.out, f"{name}.npz")
+            TrajectoryTeacher(name, repo_relative(checkpoint), result.offsets, row, file_sha256(checkpoint)).save(path)
+            row["out"] = path
+        print(json.dumps(row), flush=True)
+    ex.close()
+    one.close()
+
+
+if __name__ == "__main__":
+    main()
