@@ -16,17 +16,11 @@ from collections import Counter
 
 import numpy as np
 
-from mhc_core.evaluation.metrics import failed_frames
+from mhc_core.evaluation.metrics import failed_frames, runs_of
 from mhc_core.evaluation.stage1 import track_clip
 from mhc_core.executor import MHCExecutor
 from mhc_core.sim.poses import fallen_poses
 from mhc_core.skeleton import BODY_NAMES
-
-
-def _runs(flags: np.ndarray) -> list[list[int]]:
-    """[first, last] of each run of True in flags."""
-    edges = np.diff(np.concatenate([[0], flags.astype(np.int8), [0]]))
-    return [[a, b - 1] for a, b in zip(np.flatnonzero(edges == 1).tolist(), np.flatnonzero(edges == -1).tolist())]
 
 
 def clip_errors(ex: MHCExecutor, name: str) -> dict:
@@ -34,7 +28,7 @@ def clip_errors(ex: MHCExecutor, name: str) -> dict:
     err = np.linalg.norm(body - g, axis=-1)  # (T, 17) m
     failed = failed_frames(body, g)
     every = max(1, round(1.0 / ex.control_dt))
-    return {"clip": name, "frames": len(err), "failed_frames": int(failed.sum()), "failed_runs": _runs(failed),
+    return {"clip": name, "frames": len(err), "failed_frames": int(failed.sum()), "failed_runs": runs_of(failed),
             "down_frames": np.flatnonzero(fallen_poses(body)).tolist(),
             "clip_down_frames": np.flatnonzero(fallen_poses(g)).tolist(),
             "worst_body_when_failed": dict(Counter(BODY_NAMES[i] for i in err[failed].argmax(axis=1))),

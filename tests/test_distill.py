@@ -284,6 +284,33 @@ def test_a_trajectory_teacher_labels_its_clips_full_episodes_down_or_not_by_fram
         TrajectoryTeacher("Fall_Backward", base, np.full((2, N_ACTIONS), np.nan))
 
 
+def test_a_distilling_run_gives_a_trajectory_teacher_its_clips_frames_through_the_env(tmp_path):
+    from mhc_core.motion.library import load_library
+    from mhc_core.training.trajectory_teacher import TrajectoryTeacher, file_sha256
+
+    cfg = _distill_cfg(tmp_path, iterations=1)
+    name = cfg.env.clips[0]
+    frames_in_clip = load_library().clips[load_library().index(name)].n_frames
+    base = str(_teacher(tmp_path / "base.pt", seed=4))
+    path = TrajectoryTeacher(name, base, np.zeros((frames_in_clip, N_ACTIONS), np.float32), {},
+                             file_sha256(base)).save(tmp_path / "t.npz")
+    cfg = dataclasses.replace(cfg, distill=dataclasses.replace(cfg.distill, trajectory_teachers=(str(path),)))
+    trainer = DistillTrainer(cfg, tmp_path / "run")
+    seen = []
+    route = trainer.teachers.route
+    def spy(down, labels, clips=None, frames=None):
+        seen.append((frames, route(down, labels, clips, frames)))
+        return seen[-1][1]
+    trainer.teachers.route = spy
+    trainer.collect()
+    assert len(seen) == cfg.ppo.steps_per_env
+    assert all(((0 <= f) & (f < frames_in_clip)).all() for f, _ in seen)
+    assert len({int(f[0]) for f, _ in seen}) > 1  # the clock runs
+    # the smoke run's episodes are all whole directives of its one clip: the trajectory teacher's
+    assert all((routes == trainer.teachers.first_trajectory_route).all() for _, routes in seen)
+    trainer.env.close()
+
+
 def test_a_distilling_run_routes_by_clip_through_the_env(tmp_path):
     cfg = _distill_cfg(tmp_path, iterations=1)
     clip = str(_teacher(tmp_path / "clip.pt", seed=4))

@@ -47,7 +47,7 @@ def test_failed_frames_are_counted_as_the_clip_check_counts_them():
     err = np.zeros((10, 17))
     err[[2, 3, 4, 8], 5] = 1.2
     r = SearchResult("X", np.zeros((10, 31)), err, [])
-    assert r.failed_frames == 4 and r.failed_runs == [(3, 5), (9, 9)]
+    assert r.failed_frames == 4 and r.failed_runs == [[2, 4], [8, 8]]
     assert failed_counts(err[:, None]).tolist() == [4]
     cfg = SearchConfig(margin=0.8, penalty=5.0, fail_cost=2.0)
     np.testing.assert_allclose(frame_cost(err, cfg)[[0, 2]], [0.0, 1.2 / 17 + 5 * 0.4 + 2.0])

@@ -33,6 +33,12 @@ def mpjpe_per_frame(sim_pos: np.ndarray, ref_pos: np.ndarray, joints: np.ndarray
     return err.mean(axis=1)
 
 
+def runs_of(flags: np.ndarray) -> list[list[int]]:
+    """[first, last] index of each run of True in `flags` (which frames failed, say)."""
+    edges = np.diff(np.concatenate([[0], np.asarray(flags).astype(np.int8), [0]]))
+    return [[a, b - 1] for a, b in zip(np.flatnonzero(edges == 1).tolist(), np.flatnonzero(edges == -1).tolist())]
+
+
 def failed_frames(sim_pos: np.ndarray, ref_pos: np.ndarray, joints: np.ndarray | None = None) -> np.ndarray:
     err = np.linalg.norm(sim_pos - ref_pos, axis=-1)
     if joints is not None:

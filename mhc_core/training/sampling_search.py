@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mhc_core.directives.builders import clip
-from mhc_core.evaluation.metrics import FAIL_DISTANCE
+from mhc_core.evaluation.metrics import FAIL_DISTANCE, runs_of
 from mhc_core.evaluation.stage1 import clip_reference
 from mhc_core.executor import MHCExecutor
 
@@ -75,16 +75,10 @@ class SearchResult:
         return int((self.body_error.max(axis=1) > FAIL_DISTANCE).sum())
 
     @property
-    def failed_runs(self) -> list[tuple[int, int]]:
-        """(first, last) frame, counted as the clip check counts them (frame 1 the first compared)."""
-        bad = np.flatnonzero(self.body_error.max(axis=1) > FAIL_DISTANCE) + 1
-        runs: list[tuple[int, int]] = []
-        for f in bad:
-            if runs and f == runs[-1][1] + 1:
-                runs[-1] = (runs[-1][0], int(f))
-            else:
-                runs.append((int(f), int(f)))
-        return runs
+    def failed_runs(self) -> list[list[int]]:
+        """[first, last] of each run of failed frames, numbered as bench/clip_errors.py numbers them
+        (0 the first frame compared, the clip's frame 1)."""
+        return runs_of(self.body_error.max(axis=1) > FAIL_DISTANCE)
 
 
 def frame_cost(err: np.ndarray, cfg: SearchConfig) -> np.ndarray:
