@@ -7,9 +7,10 @@ clips' way down and back up (curriculum step 47), and their drop outruns free fa
 sequences is grown window by window: each humanoid of an executor replays an elite's offsets
 (added to the controller's action means) from the clip's first pose, then a window of new
 Gaussian offsets, held constant across the window; the rows tracking best (summed body error plus
-a penalty near the 1 m failure distance) become the next elites. Replaying from the start, rather
-than copying states between humanoids, keeps every row's episode bookkeeping exact; the cost is a
-prefix per window (quadratic in the clip's length, ~1-2 minutes for 6 s on two cores).
+penalties near and past the 1 m failure distance, over the window and a lookahead) become the next
+elites. Replaying from the start, rather than copying states between humanoids, keeps every row's
+episode bookkeeping exact; the cost is a prefix per window (quadratic in the clip's length: 2.5-6
+minutes for a 6 s fall clip at 128 humanoids on two cores, two passes, session 29).
 
 The offsets are closed-loop: the controller's feedback acts underneath them, so they also label a
 student's states near the found trajectory (a time-indexed teacher).
