@@ -4,10 +4,12 @@
 # for each clip frame, ranked over four rollouts each with N(0, 0.02) on the action means (`python
 # bench/sampling_search.py Fall_Backward --checkpoint checkpoints/trajectory_base.pt --n 128 --set
 # lookahead=45 sigma=0.6 elites=8 retries=3 passes=2 replicates=4 noise=0.02`): 90 failed frames
-# without noise, a median of 77 over 128 noisy rollouts, against the controller's own 101 and 112.5.
+# without noise, a median of 79 over 128 noisy rollouts, against the controller's own 101 and 112.
 # Searched without noise, offsets fail only 10 frames (the rule allows 17) but 151 under that noise:
-# a knife's edge a student cannot follow. Fall_Left's robust search (110 failed, noisy median 132)
-# gained nothing over the controller (128, 132), so it has none here. Fall_Backward is drawn 6x as
+# a knife's edge a student cannot follow. Fall_Left's robust search (110 failed, noisy median 133)
+# gained nothing over the controller (128, 132), so it has none here. Step 68 ran before fallen
+# starts were kept from trajectory teachers (Teachers.route's pool_start): its Fall_Backward
+# episodes begun from the fallen pool (~9%) were labelled by the offsets too. Fall_Backward is drawn 6x as
 # often as in step 54 (2x there); 64 updates an iteration (step 66: as good as 32 or better per second);
 # a snapshot every 10 iterations, as the host took a third of the CPU that day (~180 samples/s).
 extends: stage1_distill_roar_slashleft.yaml

@@ -251,7 +251,8 @@ def test_a_trajectory_teacher_labels_its_clips_full_episodes_down_or_not_by_fram
     path = TrajectoryTeacher("Fall_Backward", base, offsets, {"failed_frames": 3}, file_sha256(base)).save(
         tmp_path / "fall.npz")
     cfg = DistillConfig(walk_teacher=walk, getup_teacher=getup, trajectory_teachers=(str(path),))
-    teachers = Teachers(cfg, SMOKE.env)
+    falls = dataclasses.replace(SMOKE.env, clips=("Fall_Backward", "Fall_Left"))
+    teachers = Teachers(cfg, falls)
     assert teachers.needs_clips and teachers.needs_frames
     episodes = ["full", "full", "full", "full+joints", "full", "full"]
     clips = ["RL_Avatar_Fall_Backward_Motion", "Fall_Backward", "Fall_Backward", "Fall_Backward", "Fall_Left",
@@ -260,6 +261,8 @@ def test_a_trajectory_teacher_labels_its_clips_full_episodes_down_or_not_by_fram
     down = np.array([False, True, False, False, True, False])
     route = teachers.route(down, episodes, clips, frames)
     assert route.tolist() == [2, 2, 2, 0, 1, 0]  # past its last frame (10): the others' again
+    pool = np.array([False, True, False, False, False, False])  # row 1 began from the fallen pool
+    assert teachers.route(down, episodes, clips, frames, pool).tolist() == [2, 1, 2, 0, 1, 0]
     obs = torch.randn(6, SMOKE.env.obs_size)
     labels = teachers.label(obs, route, frames=frames)
     with torch.no_grad():
@@ -269,9 +272,14 @@ def test_a_trajectory_teacher_labels_its_clips_full_episodes_down_or_not_by_fram
         assert torch.allclose(labels[row], expect, atol=1e-6), row
     with pytest.raises(ValueError, match="clip frame"):
         teachers.route(down, episodes, clips)
+    with pytest.raises(ValueError, match="fall.npz is for clip 'Fall_Backward', which env.clips does not draw"):
+        Teachers(cfg, SMOKE.env)  # Idle_Ready alone
+    twice = DistillConfig(walk_teacher=walk, trajectory_teachers=(str(path), str(path)))
+    with pytest.raises(ValueError, match="two files for one clip"):
+        Teachers(twice, falls)
     _teacher(tmp_path / "b.pt", 5)  # another controller at the same path
     with pytest.raises(CheckpointError, match="changed since the search"):
-        Teachers(cfg, SMOKE.env)
+        Teachers(cfg, falls)
     loaded = TrajectoryTeacher.load(path)
     assert loaded.clip == "Fall_Backward" and loaded.meta == {"failed_frames": 3}
     np.testing.assert_array_equal(loaded.offsets, offsets)
@@ -298,8 +306,8 @@ def test_a_distilling_run_gives_a_trajectory_teacher_its_clips_frames_through_th
     trainer = DistillTrainer(cfg, tmp_path / "run")
     seen = []
     route = trainer.teachers.route
-    def spy(down, labels, clips=None, frames=None):
-        seen.append((frames, route(down, labels, clips, frames)))
+    def spy(down, labels, clips=None, frames=None, pool_start=None):
+        seen.append((frames, route(down, labels, clips, frames, pool_start)))
         return seen[-1][1]
     trainer.teachers.route = spy
     trainer.collect()
@@ -318,8 +326,8 @@ def test_a_distilling_run_routes_by_clip_through_the_env(tmp_path):
     trainer = DistillTrainer(cfg, tmp_path / "run")
     seen = []
     route = trainer.teachers.route
-    def spy(down, labels, clips=None, frames=None):
-        seen.append((clips, route(down, labels, clips, frames)))
+    def spy(down, labels, clips=None, frames=None, pool_start=None):
+        seen.append((clips, route(down, labels, clips, frames, pool_start)))
         return seen[-1][1]
     trainer.teachers.route = spy
     trainer.collect()

@@ -70,6 +70,21 @@ def test_replicates_rank_each_candidate_by_its_noisy_rollouts(ex):
     assert np.abs(noisy[-1, 0] - noisy[-1, 1]).max() > 1e-3  # each row its own noise
 
 
+def test_a_candidates_replicates_are_neighbouring_rows():
+    """Without noise, 3 replicates of each of 2 candidates on 6 humanoids rank as 1 of each on 2:
+    the rows a candidate is rolled out on are the ones its cost is read from."""
+    cfg = dict(window=15, elites=1, sigma=0.3, lookahead=0, seed=3)  # a zero row and a drawn one
+    six, two = MHCExecutor(n=6, seed=0, record=False), MHCExecutor(n=2, seed=0, record=False)
+    for e in (six, two):
+        e.model.actor.bf16 = False
+    a = search(six, POOR, SearchConfig(replicates=3, **cfg))
+    b = search(two, POOR, SearchConfig(replicates=1, **cfg))
+    np.testing.assert_array_equal(a.offsets, b.offsets)
+    assert np.abs(a.offsets).max() > 0.1
+    six.close()
+    two.close()
+
+
 def test_action_offsets_are_checked_and_change_the_rollout(ex):
     ex.reset_batch(poses=[f"{CLIP}@0"] * ex.n)
     d = clip(CLIP)

@@ -49,7 +49,9 @@ def clip(name: str, start: float = 0.0, speed: float = 1.0, rotation: float = 0.
     motion = lib.sample(c.name, times)
     if rotation:
         motion = motion.transformed(yaw=rotation)
-    d = from_features(lib.features_of(motion), preset(mask), label=f"clip({c.name})")
+    frame = start * LIBRARY_FPS  # the clip's own frames only at speed 1 from a frame's time
+    first = int(round(frame)) if speed == 1.0 and abs(frame - round(frame)) < 1e-6 else -1
+    d = from_features(lib.features_of(motion), preset(mask), label=f"clip({c.name})", first_frame=first)
     return dataclasses.replace(d, frame="humanoid")
 
 

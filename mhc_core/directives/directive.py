@@ -31,9 +31,10 @@ class Directive:
     # The directives a combination was made of: the executor continues a combination whose
     # time-varying part is unchanged (a slash keeps playing while the joystick part is updated).
     parts: tuple = field(default=(), repr=False, compare=False)
-    # The frame of the motion it was made from at its step 0 (a slice of a clip from frame k: k):
-    # what a time-indexed teacher (distill.trajectory_teachers) reads the clip's time from.
-    first_frame: int = 0
+    # The frame of the clip it was made from at its step 0 (a slice of a whole clip from frame k: k;
+    # -1 where no clip frame is: a joystick, a resampled or recombined motion): what a time-indexed
+    # teacher (distill.trajectory_teachers) reads the clip's time from.
+    first_frame: int = -1
 
     def __post_init__(self):
         values = np.asarray(self.values)
@@ -95,7 +96,7 @@ class Directive:
         q = None if self.qpos is None else self.qpos[start:stop]
         v = None if self.qvel is None else self.qvel[start:stop]
         return dataclasses.replace(self, values=self.values[start:stop], qpos=q, qvel=v,
-                                   first_frame=self.first_frame + start)
+                                   first_frame=self.first_frame + start if self.first_frame >= 0 else -1)
 
 
 def values_from_features(f: MotionFeatures) -> np.ndarray:
@@ -195,9 +196,12 @@ def transform_qpos(qpos: np.ndarray, yaw: float, pivot_xy, translation_xy) -> np
     return out
 
 
-def from_features(f: MotionFeatures, mask: np.ndarray | None = None, label: str = "") -> Directive:
+def from_features(f: MotionFeatures, mask: np.ndarray | None = None, label: str = "",
+                  first_frame: int = -1) -> Directive:
+    """`first_frame`: the clip frame `f` starts at, where `f` is a clip's own frames (Directive.first_frame)."""
     full = LAYOUT.channel_mask("root", "theta", "local", "global")
-    return Directive(values_from_features(f), full if mask is None else np.asarray(mask), f.fps, label, f.qpos, f.qvel)
+    return Directive(values_from_features(f), full if mask is None else np.asarray(mask), f.fps, label, f.qpos, f.qvel,
+                     first_frame=first_frame)
 
 
 def concatenate(parts: list[Directive], label: str = "") -> Directive:

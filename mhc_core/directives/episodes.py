@@ -51,7 +51,7 @@ class ClipDirectives:
 
     def __init__(self, lib: MotionLibrary, weight_scale: dict[str, float] | None = None):
         self.lib = lib
-        self.full = [from_features(f, label=n) for f, n in zip(lib.features, lib.names)]
+        self.full = [from_features(f, label=n, first_frame=0) for f, n in zip(lib.features, lib.names)]
         self.weights = scaled_weights(lib, weight_scale)
 
     def segment(self, rng: np.random.Generator, cfg: EpisodeConfig, n_frames: int) -> Directive:

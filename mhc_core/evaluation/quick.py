@@ -20,7 +20,7 @@ class QuickEval:
         lib = probe.lib
         probe.close()
         pick = np.linspace(0, len(lib.names) - 1, min(n_clips, len(lib.names))).round().astype(int)
-        self.directives = [from_features(lib.features[i], label=lib.names[i]) for i in pick]
+        self.directives = [from_features(lib.features[i], label=lib.names[i], first_frame=0) for i in pick]
         self.steps = min(steps, max(d.length for d in self.directives) - 1)
         # past its last row a directive holds that row; a clip is scored only over its own rows
         self.clip_steps = [min(self.steps, d.length - 1) for d in self.directives]

@@ -83,7 +83,7 @@ def pick_clips(lib: MotionLibrary, episodes: int | None) -> list[int]:
 
 
 def _clip_directive(lib: MotionLibrary, i: int) -> Directive:
-    return from_features(lib.features[i], label=lib.names[i])
+    return from_features(lib.features[i], label=lib.names[i], first_frame=0)
 
 
 # -- suites ---------------------------------------------------------------------------------------

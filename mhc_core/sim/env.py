@@ -254,7 +254,7 @@ class MHCEnv:
         yaw = float(R.heading(R.from_wxyz(qpos[3:7])))
         d = place(STANDING, yaw, qpos[:2])
         self._write_directive(i, d.values, d.mask, FALLEN_STAND_LABEL)
-        self.segments[i] = ((FALLEN_STAND_LABEL, 0, 0),)
+        self.segments[i] = ((FALLEN_STAND_LABEL, 0, -1),)
 
     def _place_rows(self, upto: np.ndarray) -> None:
         """Place every lazily drawn episode's rows up to (not including) upto[i]."""

@@ -158,12 +158,16 @@ class Teachers:
             t.check_controller(path)
         on_trajectory = [load_teacher(t.checkpoint, env_cfg, f"trajectory_teachers[{path!r}]")
                          for t, path in zip(self.trajectories, cfg.trajectory_teachers or ())]
+        trained_on = None if env_cfg.clips is None else {short_name(c) for c in env_cfg.clips}
         for t, path, (teacher, _) in zip(self.trajectories, cfg.trajectory_teachers or (), on_trajectory):
             if t.offsets.shape[1] != teacher.n_actions:
                 raise CheckpointError(f"{path}: offsets of {t.offsets.shape[1]} actions for a controller of {teacher.n_actions}")
+            if trained_on is not None and short_name(t.clip) not in trained_on:
+                raise ValueError(f"distill.trajectory_teachers: {path} is for clip '{t.clip}', which env.clips does not "
+                                 "draw: it would label nothing")
         clips_named = [short_name(t.clip) for t in self.trajectories]
         if len(set(clips_named)) != len(clips_named):
-            raise ValueError(f"distill.trajectory_teachers: two teachers for one clip ({clips_named})")
+            raise ValueError(f"distill.trajectory_teachers: two files for one clip ({', '.join(cfg.trajectory_teachers)})")
         # both indexed as route() numbers the teachers
         self.by_route = [self.walk, self.getup, *(teacher for _, teacher, _ in labelled + on_clips),
                          *(teacher for teacher, _ in on_trajectory)]
@@ -184,11 +188,13 @@ class Teachers:
         return bool(self.trajectories)
 
     def route(self, down: np.ndarray, labels: list[str], clips: list[str] | None = None,
-              frames: np.ndarray | None = None) -> np.ndarray:
+              frames: np.ndarray | None = None, pool_start: np.ndarray | None = None) -> np.ndarray:
         """(N,) int: which teacher labels each row. 0 the walking teacher, 1 the get-up teacher
         (where `down`, when there is one), 2 + k the k-th label teacher (its episodes, not down),
         then the clip teachers (rows of "full" episodes on their clips, not down), then the
-        trajectory teachers (rows of "full" episodes on their clip at a frame they cover, down or not)."""
+        trajectory teachers (rows of "full" episodes on their clip at a frame they cover, down or
+        not, but not `pool_start`: humanoids that began from the fallen pool and are not up yet,
+        whose state the clip's clock says nothing of)."""
         out = np.zeros(len(down), np.int64)
         for k, (prefix, _) in enumerate(self.by_label):
             hit = np.fromiter((lab.startswith(prefix) for lab in labels), bool, len(labels))
@@ -204,9 +210,10 @@ class Teachers:
         if self.trajectories:
             if frames is None:
                 raise ValueError("Teachers.route: a trajectory teacher needs each row's clip frame (MHCEnv.clip_frames)")
+            own = full if pool_start is None else full & ~pool_start
             for k, t in enumerate(self.trajectories):
                 on = np.fromiter((short_name(c) == short_name(t.clip) for c in clips), bool, len(clips))
-                out[full & on & (frames >= 0) & (frames < len(t.offsets))] = self.first_trajectory_route + k
+                out[own & on & (frames >= 0) & (frames < len(t.offsets))] = self.first_trajectory_route + k
         return out
 
     @torch.inference_mode()

@@ -276,7 +276,7 @@ class DistillTrainer(Trainer):
             down = env.down  # on the ground, or a fallen start not up yet: the get-up teacher's
             clips = env.clip_segments(np.arange(env.n))[0] if self.teachers.needs_clips else None
             frames = env.clip_frames(np.arange(env.n)) if self.teachers.needs_frames else None
-            route = self.teachers.route(down, env.labels, clips, frames)
+            route = self.teachers.route(down, env.labels, clips, frames, env.fallen_start & ~env.got_up)
             down_steps += int(down.sum())
             own_steps += int((route >= 2).sum())
             seen, rows, masks = teacher_view(obs, route, env, self.cfg.distill.rise_height, self.cfg.distill.down_view)
