@@ -170,3 +170,13 @@ def test_one_segment_prob_makes_that_share_of_episodes_one_segment(lib):
     assert one_segment_share(EpisodeConfig(mplus_prob=0.0, one_segment_prob=1.0), 20) == 1.0
     with pytest.raises(ValueError, match="one_segment_prob must be in"):
         EpisodeConfig(one_segment_prob=1.5)
+
+
+def test_a_directive_knows_the_clip_frame_it_starts_at_where_it_has_one():
+    from mhc_core.directives.builders import clip, joystick
+
+    assert clip("Atk_SlashLeft").first_frame == 0
+    assert clip("Atk_SlashLeft", start=5 / 30).first_frame == 5
+    assert clip("Atk_SlashLeft", start=5 / 30).slice(3, 10).first_frame == 8
+    assert clip("Atk_SlashLeft", speed=0.5).first_frame == -1  # resampled: no clip frame per step
+    assert joystick(0.5).first_frame == -1 and joystick(0.5).slice(2, 9).first_frame == -1
