@@ -292,6 +292,18 @@ def test_a_trajectory_teacher_labels_its_clips_full_episodes_down_or_not_by_fram
         TrajectoryTeacher("Fall_Backward", base, np.full((2, N_ACTIONS), np.nan))
 
 
+def _record_routes(trainer, keep) -> list:
+    """(keep(clips, frames), routes) of every Teachers.route call the trainer makes from now on."""
+    seen, route = [], trainer.teachers.route
+
+    def spy(down, labels, clips=None, frames=None, pool_start=None):
+        seen.append((keep(clips, frames), route(down, labels, clips, frames, pool_start)))
+        return seen[-1][1]
+
+    trainer.teachers.route = spy
+    return seen
+
+
 def test_a_distilling_run_gives_a_trajectory_teacher_its_clips_frames_through_the_env(tmp_path):
     from mhc_core.motion.library import load_library
     from mhc_core.training.trajectory_teacher import TrajectoryTeacher, file_sha256
@@ -304,12 +316,7 @@ def test_a_distilling_run_gives_a_trajectory_teacher_its_clips_frames_through_th
                              file_sha256(base)).save(tmp_path / "t.npz")
     cfg = dataclasses.replace(cfg, distill=dataclasses.replace(cfg.distill, trajectory_teachers=(str(path),)))
     trainer = DistillTrainer(cfg, tmp_path / "run")
-    seen = []
-    route = trainer.teachers.route
-    def spy(down, labels, clips=None, frames=None, pool_start=None):
-        seen.append((frames, route(down, labels, clips, frames, pool_start)))
-        return seen[-1][1]
-    trainer.teachers.route = spy
+    seen = _record_routes(trainer, lambda clips, frames: frames)
     trainer.collect()
     assert len(seen) == cfg.ppo.steps_per_env
     assert all(((0 <= f) & (f < frames_in_clip)).all() for f, _ in seen)
@@ -324,12 +331,7 @@ def test_a_distilling_run_routes_by_clip_through_the_env(tmp_path):
     clip = str(_teacher(tmp_path / "clip.pt", seed=4))
     cfg = dataclasses.replace(cfg, distill=dataclasses.replace(cfg.distill, clip_teachers={clip: tuple(cfg.env.clips)}))
     trainer = DistillTrainer(cfg, tmp_path / "run")
-    seen = []
-    route = trainer.teachers.route
-    def spy(down, labels, clips=None, frames=None, pool_start=None):
-        seen.append((clips, route(down, labels, clips, frames, pool_start)))
-        return seen[-1][1]
-    trainer.teachers.route = spy
+    seen = _record_routes(trainer, lambda clips, frames: clips)
     trainer.collect()
     assert len(seen) == cfg.ppo.steps_per_env and all(len(clips) == cfg.env.n_envs for clips, _ in seen)
     assert all(short_name(c) in cfg.env.clips for clips, _ in seen for c in clips)
