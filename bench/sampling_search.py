@@ -29,15 +29,9 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 
 from mhc_core.executor import SHIPPED_CHECKPOINT, MHCExecutor  # noqa: E402
 from mhc_core.training.sampling_search import SearchConfig, failed_counts, replay, search  # noqa: E402
-from mhc_core.paths import REPO_ROOT  # noqa: E402
+from mhc_core.evaluation.suites import SUCCESS_THRESHOLD  # noqa: E402
+from mhc_core.paths import repo_relative  # noqa: E402
 from mhc_core.training.trajectory_teacher import TrajectoryTeacher, file_sha256  # noqa: E402
-
-
-def repo_relative(path: str) -> str:
-    """`path` relative to the repository (training configs name files from its root) where inside it."""
-    full = os.path.abspath(path)
-    inside = os.path.commonpath([full, str(REPO_ROOT)]) == str(REPO_ROOT)
-    return os.path.relpath(full, REPO_ROOT) if inside else full
 
 
 def parse_settings(pairs: list[str]) -> SearchConfig:
@@ -65,7 +59,7 @@ def judge(ex: MHCExecutor, one: MHCExecutor, name: str, offsets: np.ndarray, noi
     ex.perturb_actions(noise, seed=noise_seed)
     noisy = failed_counts(replay(ex, name, offsets))
     ex.perturb_actions(0.0)
-    limit = int(np.ceil(0.1 * len(offsets))) - 1  # the most failed frames a pass allows
+    limit = int(np.ceil(SUCCESS_THRESHOLD * len(offsets))) - 1  # the most failed frames a pass allows
     return {"replay_failed_frames": int(again), "pass_limit": limit,
             "noisy_failed_frames": {"sigma": noise, "seed": noise_seed, "rollouts": len(noisy),
                                     "quartiles": [int(q) for q in np.percentile(noisy, [25, 50, 75])],
@@ -129,7 +123,7 @@ def main() -> None:
                "wall_s": round(time.perf_counter() - t0, 1)}
         if args.out:
             path = os.path.join(args.out, f"{name}.npz")
-            TrajectoryTeacher(name, repo_relative(checkpoint), result.offsets, row, file_sha256(checkpoint)).save(path)
+            TrajectoryTeacher(name, repo_relative(checkpoint) or os.path.abspath(checkpoint), result.offsets, row, file_sha256(checkpoint)).save(path)
             row["out"] = path
         print(json.dumps(row), flush=True)
     ex.close()

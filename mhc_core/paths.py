@@ -18,6 +18,14 @@ HOW_TO_GET = (
 )
 
 
+def repo_relative(path: str | Path) -> str | None:
+    """`path` relative to the repository root (as configs and reports name files), None outside it."""
+    try:
+        return str(Path(path).resolve().relative_to(REPO_ROOT))
+    except ValueError:
+        return None
+
+
 class DataMissingError(FileNotFoundError):
     """The data directory or a file in it is missing; the message says how to get it."""
 

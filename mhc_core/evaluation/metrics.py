@@ -39,11 +39,16 @@ def runs_of(flags: np.ndarray) -> list[list[int]]:
     return [[a, b - 1] for a, b in zip(np.flatnonzero(edges == 1).tolist(), np.flatnonzero(edges == -1).tolist())]
 
 
+def failing(err: np.ndarray) -> np.ndarray:
+    """(..., J) body distances (m) -> (...,) whether each frame fails (its worst body beyond 1 m)."""
+    return err.max(axis=-1) > FAIL_DISTANCE
+
+
 def failed_frames(sim_pos: np.ndarray, ref_pos: np.ndarray, joints: np.ndarray | None = None) -> np.ndarray:
     err = np.linalg.norm(sim_pos - ref_pos, axis=-1)
     if joints is not None:
         err = err[:, joints]
-    return err.max(axis=1) > FAIL_DISTANCE
+    return failing(err)
 
 
 def jitter(sim_pos: np.ndarray, dt: float) -> float:

@@ -219,12 +219,9 @@ def _videos(res, d: Path, seconds: float, progress: bool) -> list[str]:
 
 def _shown(d: Path) -> str:
     """The results folder as a reader of the committed report can find it: relative to the repository."""
-    from mhc_core.paths import REPO_ROOT
+    from mhc_core.paths import repo_relative
 
-    try:
-        return str(d.resolve().relative_to(REPO_ROOT))
-    except ValueError:
-        return str(d)
+    return repo_relative(d) or str(d)
 
 
 def write_report(d: str | Path, videos: bool = True, video_seconds: float = 4.0, progress: bool = True) -> Path:

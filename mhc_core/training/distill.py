@@ -142,6 +142,20 @@ def load_teacher(path: str, env_cfg: EnvConfig, field: str) -> tuple[ActorCritic
     return teacher, teacher_env.actions
 
 
+def _trajectory_teacher(path: str, env_cfg: EnvConfig, trained_on: set[str] | None):
+    """A trajectory teacher file checked against its controller and this run: (the file's
+    contents, its controller, the controller's action mapping)."""
+    t = TrajectoryTeacher.load(path)
+    t.check_controller(path)
+    teacher, actions = load_teacher(t.checkpoint, env_cfg, f"trajectory_teachers[{path!r}]")
+    if t.offsets.shape[1] != teacher.n_actions:
+        raise CheckpointError(f"{path}: offsets of {t.offsets.shape[1]} actions for a controller of {teacher.n_actions}")
+    if trained_on is not None and short_name(t.clip) not in trained_on:
+        raise ValueError(f"distill.trajectory_teachers: {path} is for clip '{t.clip}', which env.clips does not "
+                         "draw: it would label nothing")
+    return t, teacher, actions
+
+
 class Teachers:
     def __init__(self, cfg: DistillConfig, env_cfg: EnvConfig):
         self.walk, walk_actions = load_teacher(cfg.walk_teacher, env_cfg, "walk_teacher")
@@ -153,26 +167,16 @@ class Teachers:
         on_clips = [(frozenset(map(short_name, clips)), *load_teacher(path, env_cfg, f"clip_teachers[{path!r}]"))
                     for path, clips in (cfg.clip_teachers or {}).items()]
         self.by_clips = [clips for clips, _, _ in on_clips]
-        self.trajectories = [TrajectoryTeacher.load(path) for path in cfg.trajectory_teachers or ()]
-        for t, path in zip(self.trajectories, cfg.trajectory_teachers or ()):
-            t.check_controller(path)
-        on_trajectory = [load_teacher(t.checkpoint, env_cfg, f"trajectory_teachers[{path!r}]")
-                         for t, path in zip(self.trajectories, cfg.trajectory_teachers or ())]
         trained_on = None if env_cfg.clips is None else {short_name(c) for c in env_cfg.clips}
-        for t, path, (teacher, _) in zip(self.trajectories, cfg.trajectory_teachers or (), on_trajectory):
-            if t.offsets.shape[1] != teacher.n_actions:
-                raise CheckpointError(f"{path}: offsets of {t.offsets.shape[1]} actions for a controller of {teacher.n_actions}")
-            if trained_on is not None and short_name(t.clip) not in trained_on:
-                raise ValueError(f"distill.trajectory_teachers: {path} is for clip '{t.clip}', which env.clips does not "
-                                 "draw: it would label nothing")
+        on_trajectory = [_trajectory_teacher(path, env_cfg, trained_on) for path in cfg.trajectory_teachers or ()]
+        self.trajectories = [t for t, _, _ in on_trajectory]
         clips_named = [short_name(t.clip) for t in self.trajectories]
         if len(set(clips_named)) != len(clips_named):
             raise ValueError(f"distill.trajectory_teachers: two files for one clip ({', '.join(cfg.trajectory_teachers)})")
         # both indexed as route() numbers the teachers
-        self.by_route = [self.walk, self.getup, *(teacher for _, teacher, _ in labelled + on_clips),
-                         *(teacher for teacher, _ in on_trajectory)]
-        self.actions_by_route = [walk_actions, getup_actions, *(actions for _, _, actions in labelled + on_clips),
-                                 *(actions for _, actions in on_trajectory)]
+        own = labelled + on_clips + on_trajectory  # (what routes to it, teacher, its action mapping) each
+        self.by_route = [self.walk, self.getup, *(teacher for _, teacher, _ in own)]
+        self.actions_by_route = [walk_actions, getup_actions, *(actions for _, _, actions in own)]
         self.first_trajectory_route = 2 + len(labelled) + len(on_clips)
         self.student_actions = env_cfg.actions
         self._maps: dict[ActionConfig, ActionMap] = {}

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mhc_core.directives.builders import clip
-from mhc_core.evaluation.metrics import FAIL_DISTANCE, runs_of
+from mhc_core.evaluation.metrics import failing, runs_of
 from mhc_core.evaluation.stage1 import clip_reference
 from mhc_core.executor import MHCExecutor
 
@@ -73,13 +73,13 @@ class SearchResult:
 
     @property
     def failed_frames(self) -> int:
-        return int((self.body_error.max(axis=1) > FAIL_DISTANCE).sum())
+        return int(failing(self.body_error).sum())
 
     @property
     def failed_runs(self) -> list[list[int]]:
         """[first, last] of each run of failed frames, numbered as bench/clip_errors.py numbers them
         (0 the first frame compared, the clip's frame 1)."""
-        return runs_of(self.body_error.max(axis=1) > FAIL_DISTANCE)
+        return runs_of(failing(self.body_error))
 
 
 def frame_cost(err: np.ndarray, cfg: SearchConfig) -> np.ndarray:
@@ -87,7 +87,7 @@ def frame_cost(err: np.ndarray, cfg: SearchConfig) -> np.ndarray:
     beyond `margin` (so the search is pushed off the failure distance before it is crossed) plus
     `fail_cost` where the frame fails."""
     worst = err.max(axis=-1)
-    return err.mean(axis=-1) + cfg.penalty * np.clip(worst - cfg.margin, 0.0, None) + cfg.fail_cost * (worst > FAIL_DISTANCE)
+    return err.mean(axis=-1) + cfg.penalty * np.clip(worst - cfg.margin, 0.0, None) + cfg.fail_cost * failing(err)
 
 
 def _roll(ex: MHCExecutor, name: str, offsets: np.ndarray, record_from: int) -> np.ndarray:
@@ -168,7 +168,7 @@ def _beam(ex: MHCExecutor, name: str, cfg: SearchConfig, total: int, center: np.
             kept = elite_cost[parent] + cost[:w].sum(axis=0)
             ranked = np.argsort(kept + cost[w:].sum(axis=0), kind="stable")[: cfg.elites]
             kept_parent, kept_window = parent[ranked], window[ranked]
-            failed = float((err[:w, ranked[0]].max(axis=-1) > FAIL_DISTANCE).sum(axis=0).mean())
+            failed = float(failing(err[:w, ranked[0]]).sum(axis=0).mean())
             if failed == 0:
                 break
         elites = offsets[: start + w, ranked].transpose(1, 0, 2).copy()
@@ -189,6 +189,6 @@ def replay(ex: MHCExecutor, name: str, offsets: np.ndarray) -> np.ndarray:
 
 def failed_counts(err: np.ndarray) -> np.ndarray:
     """(T, n, 17) body errors -> (n,) frames failed by the paper's rule."""
-    return (err.max(axis=-1) > FAIL_DISTANCE).sum(axis=0)
+    return failing(err).sum(axis=0)
 
 
