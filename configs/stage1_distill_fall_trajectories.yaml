@@ -9,7 +9,8 @@
 # a knife's edge a student cannot follow. Fall_Left's robust search (110 failed, noisy median 133)
 # gained nothing over the controller (128, 132), so it has none here. Step 68 ran before fallen
 # starts were kept from trajectory teachers (Teachers.route's pool_start): its Fall_Backward
-# episodes begun from the fallen pool (~9%) were labelled by the offsets too. Fall_Backward is drawn 6x as
+# episodes begun from the fallen pool and not made to stand still (0.3 x 0.3 = 9% of them by
+# fallen_init_prob and fallen_stand_prob, not counted) were labelled by the offsets too. Fall_Backward is drawn 6x as
 # often as in step 54 (2x there); 64 updates an iteration (step 66: as good as 32 or better per second);
 # a snapshot every 10 iterations, as the host took a third of the CPU that day (~180 samples/s).
 extends: stage1_distill_roar_slashleft.yaml
