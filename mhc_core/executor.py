@@ -22,6 +22,7 @@ from mhc_core.executor_api import HumanoidState, StepResult
 from mhc_core.motion.library import load_library
 from mhc_core.sim.env import MHCEnv
 from mhc_core.sim.fallen import FallenPool
+from mhc_core.sim.floor import START_CLEARANCE, FloorClearance
 
 SHIPPED_CHECKPOINT = paths.REPO_ROOT / "checkpoints" / "mhc_policy.pt"
 # Fallen/got-up must persist this long: a hand brushing the floor in a crouch is not a fall.
@@ -90,6 +91,7 @@ class MHCExecutor:
         self._time = np.zeros(n)
         self.trajectories = [Trajectory(self.control_dt) for _ in range(n)]
         self.pool = FallenPool.get(self.env.model, cfg.physics)
+        self.floor = FloorClearance(self.env.model)  # a clip frame lying into the floor starts on it
         self.action_noise, self._noise_rng = 0.0, np.random.default_rng(seed)
         self.reset_batch()
 
@@ -119,7 +121,7 @@ class MHCExecutor:
         c, s = np.cos(yaw), np.sin(yaw)
         v[:2] = [c * v[0] - s * v[1], s * v[0] + c * v[1]]
         q[:2] = position
-        return q, v
+        return self.floor.lift(q, START_CLEARANCE), v
 
     def reset_batch(self, positions=None, headings=None, poses=None, seed: int | None = None) -> list[HumanoidState]:
         if seed is not None:

@@ -34,3 +34,14 @@ def test_perturb_actions_rejects_a_bad_sigma(sigma):
         ex.perturb_actions(sigma)
     assert ex.action_noise == 0.0
     ex.close()
+
+
+def test_a_rollout_from_a_later_frame_follows_the_rest_of_the_clip():
+    """track_clip(start=F): the clip's frames after F, as the clip check compares them."""
+    ex = MHCExecutor(n=1, seed=0)
+    whole_body, whole_g = track_clip(ex, "Fall_Backward")
+    body, g = noisy_track(ex, "Fall_Backward", 0.0, 0, start=80)
+    assert len(whole_g) == 180 and body.shape == g.shape == (100, 17, 3)
+    # the clip's rows after frame 80 (heights: the plane's placement differs)
+    np.testing.assert_allclose(g[:, :, 2], whole_g[80:, :, 2], atol=1e-5)
+    ex.close()

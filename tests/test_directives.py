@@ -157,6 +157,20 @@ def test_segments_start_anywhere_leaving_min_frames_when_asked():
     assert {segment_span(rng, 10, 150, any_start_min_frames=30) for _ in range(20)} == {(0, 10)}
 
 
+def test_segments_start_from_a_frame_when_asked():
+    from mhc_core.directives.episodes import EpisodeConfig, segment_span
+
+    rng = np.random.default_rng(0)
+    starts = {segment_span(rng, 181, 240, any_start_min_frames=86, any_start_from=70)[0] for _ in range(400)}
+    assert min(starts) == 70 and max(starts) == 95
+    # a clip too short for both starts where it still leaves the frames
+    assert {segment_span(rng, 100, 240, any_start_min_frames=50, any_start_from=70) for _ in range(20)} == {(50, 100)}
+    with pytest.raises(ValueError, match="any_start_min_frames"):
+        EpisodeConfig(any_start_from=70)
+    with pytest.raises(ValueError, match="any_start_from"):
+        EpisodeConfig(any_start_from=-1, any_start_min_frames=10)
+
+
 def test_one_segment_prob_makes_that_share_of_episodes_one_segment(lib):
     from mhc_core.directives.episodes import sample_segments
 

@@ -292,6 +292,44 @@ def test_a_trajectory_teacher_labels_its_clips_full_episodes_down_or_not_by_fram
         TrajectoryTeacher("Fall_Backward", base, np.full((2, N_ACTIONS), np.nan))
 
 
+def test_a_frame_teacher_labels_its_clips_full_episodes_from_its_first_frame_down_or_not(tmp_path):
+    """distill.frame_teachers: rows of "full" episodes on its clip from its first frame on, down or
+    not, except fallen-pool starts; a trajectory teacher keeps the frames it covers."""
+    from mhc_core.training.trajectory_teacher import TrajectoryTeacher, file_sha256
+
+    walk, getup, rise, base = (str(_teacher(tmp_path / f"{n}.pt", seed)) for n, seed in
+                               (("w", 1), ("g", 2), ("r", 3), ("b", 4)))
+    falls = dataclasses.replace(SMOKE.env, clips=("Fall_Backward", "Fall_Left"))
+    cfg = DistillConfig(walk_teacher=walk, getup_teacher=getup, frame_teachers={rise: {"Fall_Backward": 70}})
+    teachers = Teachers(cfg, falls)
+    assert teachers.needs_clips and teachers.needs_frames
+    episodes = ["full", "full", "full", "full+joints", "full", "full"]
+    clips = ["RL_Avatar_Fall_Backward_Motion", "Fall_Backward", "Fall_Backward", "Fall_Backward", "Fall_Left",
+             "Fall_Backward"]
+    frames = np.array([70, 120, 69, 90, 90, 100])
+    down = np.array([False, True, False, False, True, True])
+    pool = np.array([False, False, False, False, False, True])
+    route = teachers.route(down, episodes, clips, frames, pool)
+    assert route.tolist() == [2, 2, 0, 0, 1, 1]
+    obs = torch.randn(6, SMOKE.env.obs_size)
+    with torch.no_grad():
+        expect = load_policy(rise)[0].act_mean(obs)
+    labels = teachers.label(obs, route, frames=frames)
+    assert torch.allclose(labels[:2], expect[:2], atol=1e-6)
+    drop = TrajectoryTeacher("Fall_Backward", base, np.zeros((75, N_ACTIONS), np.float32), {},
+                             file_sha256(base)).save(tmp_path / "drop.npz")
+    both = dataclasses.replace(cfg, trajectory_teachers=(str(drop),))
+    assert Teachers(both, falls).route(down, episodes, clips, frames, pool).tolist() == [3, 2, 3, 0, 1, 1]
+    with pytest.raises(ValueError, match="clip frame"):
+        teachers.route(down, episodes, clips)
+    with pytest.raises(ValueError, match="does not draw Fall_Backward"):
+        Teachers(cfg, SMOKE.env)
+    with pytest.raises(ValueError, match="first frames >= 0"):
+        DistillConfig(walk_teacher=walk, frame_teachers={rise: {"Fall_Backward": -1}})
+    with pytest.raises(ValueError, match="frame_teachers needs distill.walk_teacher"):
+        DistillConfig(frame_teachers={rise: {"Fall_Backward": 70}})
+
+
 def _record_routes(trainer, keep) -> list:
     """(keep(clips, frames), routes) of every Teachers.route call the trainer makes from now on."""
     seen, route = [], trainer.teachers.route

@@ -25,6 +25,10 @@ class EpisodeConfig:
     # at its first frame). k > 0: at any frame leaving at least k frames (DeepMimic's reference
     # state initialisation): a fall clip's way back up is trained without first following its fall.
     any_start_min_frames: int = 0
+    # With any_start_min_frames: the earliest frame a start is drawn from (a clip too short for both
+    # starts where it still leaves the frames): a one-clip teacher of a fall's way back up starts on
+    # the ground, not in the drop before it.
+    any_start_from: int = 0
     # An episode is its first segment alone, ending (truncated, so bootstrapped) where the segment
     # does, at most `length` steps: no jump between clips, which a full-directive teacher cannot
     # follow (it has no catch-up to learn; step 24b lost 15% of its episodes at the jumps).
@@ -42,6 +46,10 @@ class EpisodeConfig:
     stand_height: float = STAND_HEIGHT  # m, a joystick episode's pelvis height when not crouched
 
     def __post_init__(self):
+        if self.any_start_from < 0:
+            raise ValueError(f"episode.any_start_from must be >= 0, got {self.any_start_from}")
+        if self.any_start_from > 0 and self.any_start_min_frames <= 0:
+            raise ValueError("episode.any_start_from needs episode.any_start_min_frames > 0 (starts at any frame)")
         if not 0.0 <= self.one_segment_prob <= 1.0:
             raise ValueError(f"episode.one_segment_prob must be in [0, 1], got {self.one_segment_prob}")
 
@@ -60,17 +68,20 @@ class ClipDirectives:
         if rng.random() < cfg.mplus_prob:
             b = int(rng.choice(len(lib.clips), p=self.weights))
             start, stop = segment_span(rng, combined_frames(lib.clips[a].n_frames, lib.clips[b].n_frames), n_frames,
-                                       cfg.any_start_min_frames)
+                                       cfg.any_start_min_frames, cfg.any_start_from)
             return from_features(lib.combine_features(lib.names[a], lib.names[b], start, stop),
                                  label=f"{lib.names[a]}+{lib.names[b]}")
         full = self.full[a]
-        return full.slice(*segment_span(rng, full.length, n_frames, cfg.any_start_min_frames))
+        return full.slice(*segment_span(rng, full.length, n_frames, cfg.any_start_min_frames, cfg.any_start_from))
 
 
-def segment_span(rng: np.random.Generator, total: int, n_frames: int, any_start_min_frames: int = 0) -> tuple[int, int]:
-    """[start, stop) of an n_frames segment of a `total`-frame clip (EpisodeConfig.any_start_min_frames)."""
+def segment_span(rng: np.random.Generator, total: int, n_frames: int, any_start_min_frames: int = 0,
+                 any_start_from: int = 0) -> tuple[int, int]:
+    """[start, stop) of an n_frames segment of a `total`-frame clip (EpisodeConfig.any_start_min_frames,
+    any_start_from)."""
     if any_start_min_frames > 0:
-        start = int(rng.integers(0, total - min(any_start_min_frames, total) + 1))
+        last = total - min(any_start_min_frames, total)
+        start = int(rng.integers(min(any_start_from, last), last + 1))
         return start, min(total, start + n_frames)
     n = min(n_frames, total)
     start = int(rng.integers(0, total - n + 1))

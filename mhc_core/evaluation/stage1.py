@@ -101,23 +101,27 @@ def _crouch(ex: MHCExecutor) -> dict:
             "stay_up_rate": float(np.mean([not o.state.fallen for o in out]))}
 
 
-def track_clip(ex: MHCExecutor, name: str) -> tuple[np.ndarray, np.ndarray]:
-    """Humanoid 0 follows clip `name`'s full directive from its first pose: (simulated, clip) global
-    body positions, (T, 17, 3) each, frame 0 (placed there) left out, as the evaluation harness
+def track_clip(ex: MHCExecutor, name: str, start: int = 0, humanoid: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """Every humanoid follows clip `name`'s full directive from its pose at frame `start` (on the
+    floor where the clip lies into it): humanoid `humanoid`'s (simulated, clip) global body
+    positions, (T, 17, 3) each, frame `start` (placed there) left out, as the evaluation harness
     leaves it out."""
-    ex.reset_batch(poses=[f"{name}@0"] * ex.n)
+    ex.reset_batch(poses=[f"{name}@{start}"] * ex.n)
     d = clip(name)
+    if start:
+        d = d.slice(start, d.length)
     ex.execute_batch([d] * ex.n, d.duration)
-    g = clip_reference(ex)
-    body = _body_positions(ex, np.array([q for q in ex.trajectories[0].qpos]))
+    g = clip_reference(ex, humanoid)
+    body = _body_positions(ex, np.array([q for q in ex.trajectories[humanoid].qpos]))
     # body[k] is the state after k steps, which the env compares with directive row k
     n = min(len(g), len(body))
-    return body[1:n], g[1:n]
+    return body[1:n], g[1:n].copy()  # g: not a view of the env's rows, which the next reset rewrites
 
 
-def clip_reference(ex: MHCExecutor) -> np.ndarray:
-    """(T, 17, 3) the global body positions of humanoid 0's directive as its env placed it."""
-    return ex.env.values[0, : ex.env.length[0], LAYOUT.slices["global_pos"]].reshape(-1, 17, 3)
+def clip_reference(ex: MHCExecutor, humanoid: int = 0) -> np.ndarray:
+    """(T, 17, 3) the global body positions of a humanoid's directive as its env placed it."""
+    i = humanoid
+    return ex.env.values[i, : ex.env.length[i], LAYOUT.slices["global_pos"]].reshape(-1, 17, 3)
 
 
 def clip_check(ex: MHCExecutor) -> dict:

@@ -20,6 +20,7 @@ from mhc_core.motion.library import MotionLibrary, load_library
 from mhc_core.sim.actions import ActionConfig, ActionMap, directive_dof_velocity
 from mhc_core.sim.character import PhysicsConfig, build_model
 from mhc_core.sim.fallen import FallenPool, rising_frames
+from mhc_core.sim.floor import FloorClearance
 from mhc_core.sim.observations import OBS_STEP, PROPRIO_SIZE, directive_window, proprioception
 from mhc_core.sim.physics import BatchedPhysics, BodyState
 from mhc_core.sim.poses import fallen_poses, up_again
@@ -51,6 +52,10 @@ class EnvConfig:
     # Of the fallen starts, the share whose directive is replaced by the standing joystick facing the
     # pelvis's heading: what the Stage-1 get-up check and an FSM's idle after a fall ask.
     fallen_stand_prob: float = 0.0
+    # m: a start pose that reaches into the floor (the fall clips' lying frames, 10-25 cm; the
+    # rising pool's) is lifted until it is this far above it (sim/floor.py); None: placed as given,
+    # as every config before session 30 ran (such a start is thrown up by the contact solver).
+    start_clearance: float | None = None
     getup_grace_steps: int = 90  # after a fallen start, falls do not terminate for this long
     max_fallen_steps: int = 10  # consecutive fallen steps before termination
     terminate_on_fall: bool = True
@@ -116,6 +121,9 @@ class MHCEnv:
         self.action_map = ActionMap(self.model, cfg.actions)
         self.fallen_pool = FallenPool.get(self.model, cfg.physics) if cfg.fallen_init_prob > 0 else None
         self.rising_pool = rising_frames(self.lib) if cfg.fallen_init_prob > 0 and cfg.rising_start_prob > 0 else None
+        if cfg.start_clearance is not None and not cfg.start_clearance >= 0:
+            raise ValueError(f"env.start_clearance must be >= 0 m (or null), got {cfg.start_clearance}")
+        self.floor = FloorClearance(self.model) if cfg.start_clearance is not None else None
         self.max_len = cfg.episode.length
         pad = self.max_len + max(cfg.window) + 1
         self.values = np.zeros((self.n, pad, LAYOUT.size), np.float32)
@@ -244,6 +252,8 @@ class MHCEnv:
                 self.fallen_start[i] = True
                 if self.cfg.fallen_stand_prob > 0 and self.rng.random() < self.cfg.fallen_stand_prob:
                     self._stand_still(i, qpos[k])
+        if self.floor is not None:
+            qpos = self.floor.lift(qpos, self.cfg.start_clearance)
         self._start_at(ids, qpos, qvel)
         self.episode_return[ids] = 0
         self._place_rows(self.t + self._lookahead)

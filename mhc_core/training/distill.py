@@ -51,6 +51,11 @@ class DistillConfig:
     label_teachers: dict[str, str] | None = None
     # checkpoint -> clips: a teacher for the states of "full" episodes on those clips, not down
     clip_teachers: dict[str, tuple[str, ...]] | None = None
+    # checkpoint -> {clip: first frame}: a teacher for the states of "full" episodes on those clips
+    # from that clip frame on, down or not (a fall's way back up: step 70's PPO rise teacher), but
+    # not humanoids begun from the fallen pool and not up yet; a trajectory teacher overrides it
+    # on the frames it covers
+    frame_teachers: dict[str, dict[str, int]] | None = None
     # trajectory teacher files (bench/sampling_search.py): each labels the states of "full" episodes
     # on its clip, down or not, by its controller plus the offset of the directive's clip frame
     trajectory_teachers: tuple[str, ...] | None = None
@@ -75,9 +80,12 @@ class DistillConfig:
         return self.walk_teacher is not None
 
     def __post_init__(self):
-        for field in ("getup_teacher", "label_teachers", "clip_teachers", "trajectory_teachers"):
+        for field in ("getup_teacher", "label_teachers", "clip_teachers", "frame_teachers", "trajectory_teachers"):
             if getattr(self, field) and self.walk_teacher is None:
                 raise ValueError(f"distill.{field} needs distill.walk_teacher (which labels the other states)")
+        for path, firsts in (self.frame_teachers or {}).items():
+            if not firsts or any(f < 0 for f in firsts.values()):
+                raise ValueError(f"distill.frame_teachers[{path!r}]: give clips and first frames >= 0, got {firsts}")
         if self.rise_height is not None and not GOT_UP_PELVIS < self.rise_height < 2.0:
             raise ValueError(f"distill.rise_height must be in ({GOT_UP_PELVIS}, 2.0) m, got {self.rise_height}")
         if self.down_view is not None and self.down_view not in PRESETS:
@@ -167,17 +175,27 @@ class Teachers:
         on_clips = [(frozenset(map(short_name, clips)), *load_teacher(path, env_cfg, f"clip_teachers[{path!r}]"))
                     for path, clips in (cfg.clip_teachers or {}).items()]
         self.by_clips = [clips for clips, _, _ in on_clips]
+        on_frames = [({short_name(c): f for c, f in firsts.items()},
+                      *load_teacher(path, env_cfg, f"frame_teachers[{path!r}]"))
+                     for path, firsts in (cfg.frame_teachers or {}).items()]
+        self.by_frames = [firsts for firsts, _, _ in on_frames]
         trained_on = None if env_cfg.clips is None else {short_name(c) for c in env_cfg.clips}
+        for path, firsts in zip(cfg.frame_teachers or {}, self.by_frames):
+            undrawn = sorted(set(firsts) - trained_on) if trained_on is not None else []
+            if undrawn:
+                raise ValueError(f"distill.frame_teachers[{path!r}]: env.clips does not draw {', '.join(undrawn)}: "
+                                 "it would label nothing there")
         on_trajectory = [_trajectory_teacher(path, env_cfg, trained_on) for path in cfg.trajectory_teachers or ()]
         self.trajectories = [t for t, _, _ in on_trajectory]
         clips_named = [short_name(t.clip) for t in self.trajectories]
         if len(set(clips_named)) != len(clips_named):
             raise ValueError(f"distill.trajectory_teachers: two files for one clip ({', '.join(cfg.trajectory_teachers)})")
         # both indexed as route() numbers the teachers
-        own = labelled + on_clips + on_trajectory  # (what routes to it, teacher, its action mapping) each
+        own = labelled + on_clips + on_frames + on_trajectory  # (what routes to it, teacher, its action mapping) each
         self.by_route = [self.walk, self.getup, *(teacher for _, teacher, _ in own)]
         self.actions_by_route = [walk_actions, getup_actions, *(actions for _, _, actions in own)]
-        self.first_trajectory_route = 2 + len(labelled) + len(on_clips)
+        self.first_frame_route = 2 + len(labelled) + len(on_clips)
+        self.first_trajectory_route = self.first_frame_route + len(on_frames)
         self.student_actions = env_cfg.actions
         self._maps: dict[ActionConfig, ActionMap] = {}
 
@@ -189,16 +207,17 @@ class Teachers:
     @property
     def needs_frames(self) -> bool:
         """Whether route() and label() need each row's clip frame (MHCEnv.clip_frames)."""
-        return bool(self.trajectories)
+        return bool(self.trajectories) or bool(self.by_frames)
 
     def route(self, down: np.ndarray, labels: list[str], clips: list[str] | None = None,
               frames: np.ndarray | None = None, pool_start: np.ndarray | None = None) -> np.ndarray:
         """(N,) int: which teacher labels each row. 0 the walking teacher, 1 the get-up teacher
         (where `down`, when there is one), 2 + k the k-th label teacher (its episodes, not down),
-        then the clip teachers (rows of "full" episodes on their clips, not down), then the
-        trajectory teachers (rows of "full" episodes on their clip at a frame they cover, down or
-        not, but not `pool_start`: humanoids that began from the fallen pool and are not up yet,
-        whose state the clip's clock says nothing of)."""
+        then the clip teachers (rows of "full" episodes on their clips, not down), then the frame
+        teachers (rows of "full" episodes on their clips from their first frames on), then the
+        trajectory teachers (rows of "full" episodes on their clip at a frame they cover); these
+        two down or not, but not `pool_start`: humanoids that began from the fallen pool and are
+        not up yet, whose state the clip's clock says nothing of."""
         out = np.zeros(len(down), np.int64)
         for k, (prefix, _) in enumerate(self.by_label):
             hit = np.fromiter((lab.startswith(prefix) for lab in labels), bool, len(labels))
@@ -211,10 +230,15 @@ class Teachers:
             out[hit & ~down & (out == 0)] = 2 + len(self.by_label) + k
         if self.getup is not None:
             out[down] = 1
-        if self.trajectories:
+        if self.needs_frames:
             if frames is None:
-                raise ValueError("Teachers.route: a trajectory teacher needs each row's clip frame (MHCEnv.clip_frames)")
+                raise ValueError("Teachers.route: a frame or trajectory teacher needs each row's clip frame "
+                                 "(MHCEnv.clip_frames)")
             own = full if pool_start is None else full & ~pool_start
+            names = [short_name(c) for c in clips]
+            for k, firsts in enumerate(self.by_frames):
+                first = np.fromiter((firsts.get(c, -1) for c in names), np.int64, len(names))
+                out[own & (first >= 0) & (frames >= first)] = self.first_frame_route + k
             for k, t in enumerate(self.trajectories):
                 on = np.fromiter((short_name(c) == short_name(t.clip) for c in clips), bool, len(clips))
                 out[own & on & (frames >= 0) & (frames < len(t.offsets))] = self.first_trajectory_route + k
