@@ -107,7 +107,8 @@ class MHCExecutor:
 
     # -- reset -----------------------------------------------------------------------------
     def _pose(self, pose: str | None, position, heading: float):
-        """qpos, qvel for a named start: 'Clip' or 'Clip@frame' (a clip frame), 'fallen', or standing."""
+        """qpos, qvel for a named start: 'Clip' or 'Clip@frame' (a clip frame, lifted onto the floor
+        where it reaches into it: sim/floor.py), 'fallen', or standing."""
         lib = self.env.lib
         if pose == "fallen":
             q, v = self.pool.sample(self.rng, position)

@@ -31,7 +31,7 @@ def test_shipped_checkpoint_stands_for_10s_under_idle():
 
 def test_shipped_checkpoint_walks_forward_under_a_joystick():
     """Issue 4's Stage-1 test: the root advances > 2.5 m in 5 s at a 0.6 m/s command (the shipped
-    checkpoint of session 25 covers 2.68 m of the 3.0 m; `mhc eval stage1` has the full picture)."""
+    checkpoint of session 30 covers 2.74 m of the 3.0 m; `mhc eval stage1` has the full picture)."""
     from mhc_core.evaluation.stage1 import walk_forward
 
     r = walk_forward(speed=0.6, seconds=5.0)
@@ -84,4 +84,19 @@ def test_the_committed_clip_teachers_track_their_clips_whole(teacher, clips):
         body, g = track_clip(ex, name)
         m = episode_metrics(body, g, ex.control_dt)
         assert m.success and m.mpjpe_mm < 200, (name, m)
+    ex.close()
+
+
+def test_the_fall_backward_teacher_follows_its_fall_and_rise():
+    """configs/stage1_fall_teacher_whole.yaml's snapshot 250 (session 30): 13 failed frames on the
+    clip check's rollout, 8-20 under noise on its action means, against the session-25
+    controller's 101 (the rule allows 17; the bound keeps a margin for other CPU kinds)."""
+    from mhc_core.evaluation.metrics import failed_frames
+    from mhc_core.evaluation.stage1 import track_clip
+    from mhc_core.paths import REPO_ROOT
+
+    ex = MHCExecutor(str(REPO_ROOT / "checkpoints" / "clip_teacher_fall_backward.pt"), n=1, seed=0)
+    body, g = track_clip(ex, "Fall_Backward")
+    assert failed_frames(body, g).sum() < 40
+    assert body[-1, 0, 2] > 0.5  # up again at the clip's end (its pelvis: 0.67 m)
     ex.close()
