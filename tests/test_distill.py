@@ -19,6 +19,12 @@ from mhc_core.training.runner import DistillTrainer, trainer_for
 
 SMOKE = config_io.load(TrainConfig, REPO_ROOT / "configs" / "smoke.yaml")
 N_ACTIONS = 31
+# rows for the frame-routed teachers' tests: the same clip under its full and short names, a row
+# with joints masked, and a row of the other fall
+FALLS_ENV = dataclasses.replace(SMOKE.env, clips=("Fall_Backward", "Fall_Left"))
+FALL_EPISODES = ["full", "full", "full", "full+joints", "full", "full"]
+FALL_ROW_CLIPS = ["RL_Avatar_Fall_Backward_Motion", "Fall_Backward", "Fall_Backward", "Fall_Backward", "Fall_Left",
+                  "Fall_Backward"]
 
 
 def _teacher(path, seed, env_cfg=SMOKE.env, scale=0.3):
@@ -251,12 +257,10 @@ def test_a_trajectory_teacher_labels_its_clips_full_episodes_down_or_not_by_fram
     path = TrajectoryTeacher("Fall_Backward", base, offsets, {"failed_frames": 3}, file_sha256(base)).save(
         tmp_path / "fall.npz")
     cfg = DistillConfig(walk_teacher=walk, getup_teacher=getup, trajectory_teachers=(str(path),))
-    falls = dataclasses.replace(SMOKE.env, clips=("Fall_Backward", "Fall_Left"))
+    falls = FALLS_ENV
     teachers = Teachers(cfg, falls)
     assert teachers.needs_clips and teachers.needs_frames
-    episodes = ["full", "full", "full", "full+joints", "full", "full"]
-    clips = ["RL_Avatar_Fall_Backward_Motion", "Fall_Backward", "Fall_Backward", "Fall_Backward", "Fall_Left",
-             "Fall_Backward"]
+    episodes, clips = FALL_EPISODES, FALL_ROW_CLIPS
     frames = np.array([0, 9, 4, 4, 4, 10])
     down = np.array([False, True, False, False, True, False])
     route = teachers.route(down, episodes, clips, frames)
@@ -299,13 +303,11 @@ def test_a_frame_teacher_labels_its_clips_full_episodes_from_its_first_frame_dow
 
     walk, getup, rise, base = (str(_teacher(tmp_path / f"{n}.pt", seed)) for n, seed in
                                (("w", 1), ("g", 2), ("r", 3), ("b", 4)))
-    falls = dataclasses.replace(SMOKE.env, clips=("Fall_Backward", "Fall_Left"))
+    falls = FALLS_ENV
     cfg = DistillConfig(walk_teacher=walk, getup_teacher=getup, frame_teachers={rise: {"Fall_Backward": 70}})
     teachers = Teachers(cfg, falls)
     assert teachers.needs_clips and teachers.needs_frames
-    episodes = ["full", "full", "full", "full+joints", "full", "full"]
-    clips = ["RL_Avatar_Fall_Backward_Motion", "Fall_Backward", "Fall_Backward", "Fall_Backward", "Fall_Left",
-             "Fall_Backward"]
+    episodes, clips = FALL_EPISODES, FALL_ROW_CLIPS
     frames = np.array([70, 120, 69, 90, 90, 100])
     down = np.array([False, True, False, False, True, True])
     pool = np.array([False, False, False, False, False, True])
