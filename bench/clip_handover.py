@@ -26,7 +26,7 @@ from mhc_core.directives.builders import clip  # noqa: E402
 from mhc_core.evaluation.metrics import failed_frames, runs_of  # noqa: E402
 from mhc_core.evaluation.stage1 import _body_positions, clip_reference  # noqa: E402
 from mhc_core.executor import MHCExecutor  # noqa: E402
-from mhc_core.training.checkpoint import load_policy  # noqa: E402
+from mhc_core.training.checkpoint import load_policy, world_differences  # noqa: E402
 from mhc_core.training.trajectory_teacher import TrajectoryTeacher  # noqa: E402
 
 
@@ -34,7 +34,8 @@ def handover(ex: MHCExecutor, then, name: str, at: int, offsets: np.ndarray | No
     """ex's policy (plus `offsets` (frames, actions) where given) follows clip `name` from its first
     pose up to frame `at`, then policy `then` to the clip's end: each humanoid's failed frames."""
     d = clip(name)
-    at = min(at, d.length - 1)
+    if not 1 <= at < d.length:
+        raise ValueError(f"--at must be a frame in [1, {d.length - 1}] of {name}, got {at}")
     ex.reset_batch(poses=[f"{name}@0"] * ex.n)
     first = ex.model
     extra = None
@@ -74,7 +75,10 @@ def main() -> None:
         t.check_controller(first)
         first, offsets = t.checkpoint, t.offsets
     ex = MHCExecutor(first, n=args.n, seed=0)
-    then, _, _ = load_policy(args.then)
+    then, then_env, _ = load_policy(args.then)
+    differ = world_differences(then_env, ex.env.cfg)
+    if differ:  # its actions would be read under the first policy's mapping
+        raise SystemExit(f"{args.then}: env.{', env.'.join(differ)} differ from {first}'s: no handover between them")
     then.actor.bf16 = ex.model.actor.bf16  # the executor's inference settings for its batch size
     rows = {}
     for sigma in (0.0, args.noise):

@@ -1,5 +1,6 @@
 """bench/clip_handover.py: the clip check's rollout with the policy swapped at a frame."""
 import numpy as np
+import pytest
 
 from bench.clip_handover import handover
 from mhc_core.evaluation.metrics import failed_frames
@@ -25,5 +26,8 @@ def test_handing_over_to_the_same_policy_is_the_clip_checks_rollout_and_another_
     track_clip(ex, "Atk_SlashLeft")
     alone = np.array(ex.trajectories[0].qpos)
     np.testing.assert_array_equal(swapped[:21], alone[:21])  # the same up to the handover
+    assert np.abs(swapped[21] - alone[21]).max() > 0  # the other policy's from its first step
     assert np.abs(swapped[-1] - alone[-1]).max() > 1e-3  # then the other policy's
+    with pytest.raises(ValueError, match="--at"):
+        handover(ex, other, "Atk_SlashLeft", at=0)
     ex.close()

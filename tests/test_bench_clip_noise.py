@@ -44,4 +44,8 @@ def test_a_rollout_from_a_later_frame_follows_the_rest_of_the_clip():
     assert len(whole_g) == 180 and body.shape == g.shape == (100, 17, 3)
     # the clip's rows after frame 80 (heights: the plane's placement differs)
     np.testing.assert_allclose(g[:, :, 2], whole_g[80:, :, 2], atol=1e-5)
+    frame80 = ex.env.lib.features[ex.env.lib.index("Fall_Backward")].qpos[80]
+    np.testing.assert_allclose(ex.trajectories[0].qpos[0][7:], frame80[7:], atol=1e-6)  # placed at frame 80
+    with pytest.raises(ValueError, match="start must be a frame"):
+        track_clip(ex, "Fall_Backward", start=-1)
     ex.close()

@@ -326,6 +326,10 @@ def test_a_frame_teacher_labels_its_clips_full_episodes_from_its_first_frame_dow
         teachers.route(down, episodes, clips)
     with pytest.raises(ValueError, match="does not draw Fall_Backward"):
         Teachers(cfg, SMOKE.env)
+    other = str(_teacher(tmp_path / "o.pt", 5))
+    two = DistillConfig(walk_teacher=walk, frame_teachers={rise: {"Fall_Backward": 70}, other: {"Fall_Backward": 0}})
+    with pytest.raises(ValueError, match="two teachers for one clip"):
+        Teachers(two, falls)
     with pytest.raises(ValueError, match="first frames >= 0"):
         DistillConfig(walk_teacher=walk, frame_teachers={rise: {"Fall_Backward": -1}})
     with pytest.raises(ValueError, match="frame_teachers needs distill.walk_teacher"):

@@ -106,8 +106,10 @@ def track_clip(ex: MHCExecutor, name: str, start: int = 0, humanoid: int = 0) ->
     floor where the clip lies into it): humanoid `humanoid`'s (simulated, clip) global body
     positions, (T, 17, 3) each, frame `start` (placed there) left out, as the evaluation harness
     leaves it out."""
-    ex.reset_batch(poses=[f"{name}@{start}"] * ex.n)
     d = clip(name)
+    if not 0 <= start < d.length - 1:
+        raise ValueError(f"track_clip: start must be a frame in [0, {d.length - 2}] of {name}, got {start}")
+    ex.reset_batch(poses=[f"{name}@{start}"] * ex.n)
     if start:
         d = d.slice(start, d.length)
     ex.execute_batch([d] * ex.n, d.duration)

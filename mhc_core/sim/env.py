@@ -54,7 +54,9 @@ class EnvConfig:
     fallen_stand_prob: float = 0.0
     # m: a start pose that reaches into the floor (the fall clips' lying frames, 10-25 cm; the
     # rising pool's) is lifted until it is this far above it (sim/floor.py); None: placed as given,
-    # as every config before session 30 ran (such a start is thrown up by the contact solver).
+    # as every config before session 30 ran (such a start is thrown up by the contact solver). The
+    # dropped pool's settled poses rest 0-15 mm into it (contact softness) and are lifted too: they
+    # start a centimetre or two up and drop onto the floor.
     start_clearance: float | None = None
     getup_grace_steps: int = 90  # after a fallen start, falls do not terminate for this long
     max_fallen_steps: int = 10  # consecutive fallen steps before termination

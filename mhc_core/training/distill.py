@@ -179,6 +179,9 @@ class Teachers:
                       *load_teacher(path, env_cfg, f"frame_teachers[{path!r}]"))
                      for path, firsts in (cfg.frame_teachers or {}).items()]
         self.by_frames = [firsts for firsts, _, _ in on_frames]
+        named = [c for firsts in self.by_frames for c in firsts]
+        if len(set(named)) != len(named):
+            raise ValueError(f"distill.frame_teachers: two teachers for one clip ({', '.join(sorted(named))})")
         trained_on = None if env_cfg.clips is None else {short_name(c) for c in env_cfg.clips}
         for path, firsts in zip(cfg.frame_teachers or {}, self.by_frames):
             undrawn = sorted(set(firsts) - trained_on) if trained_on is not None else []
@@ -224,7 +227,7 @@ class Teachers:
             out[hit & ~down & (out == 0)] = 2 + k
         full = np.fromiter((lab == "full" for lab in labels), bool, len(labels))
         if self.needs_clips and clips is None:
-            raise ValueError("Teachers.route: a clip or trajectory teacher needs each row's clip (MHCEnv.clip_segments)")
+            raise ValueError("Teachers.route: a clip, frame or trajectory teacher needs each row's clip (MHCEnv.clip_segments)")
         for k, teacher_clips in enumerate(self.by_clips):
             hit = full & np.fromiter((short_name(c) in teacher_clips for c in clips), bool, len(clips))
             out[hit & ~down & (out == 0)] = 2 + len(self.by_label) + k
