@@ -87,17 +87,23 @@ def test_the_committed_clip_teachers_track_their_clips_whole(teacher, clips):
     ex.close()
 
 
-def test_the_fall_backward_teacher_follows_its_fall_and_rise():
-    """configs/stage1_fall_teacher_whole.yaml's snapshot 250 (session 30): 13 failed frames on the
-    clip check's rollout, 8-20 under noise on its action means, against the session-25
-    controller's 101 (the rule allows 17; the bound keeps a margin for other CPU kinds, where a
-    falling humanoid's rollout differs in the last bits and grows apart)."""
+@pytest.mark.parametrize("teacher, name", [
+    # configs/stage1_fall_teacher_whole.yaml's snapshot 250 (session 30): 13 failed frames on the clip
+    # check's rollout, 8-20 under noise on its action means, against the session-25 controller's 101
+    ("clip_teacher_fall_backward.pt", "Fall_Backward"),
+    # configs/stage1_fall_left_teacher_whole.yaml's snapshot 700 (session 30): 0, and 0-18 under noise,
+    # against the session-30 controller's 130
+    ("clip_teacher_fall_left.pt", "Fall_Left"),
+])
+def test_the_fall_teachers_follow_their_fall_and_rise(teacher, name):
+    """The rule allows 17 and 18 failed frames; the bound keeps a margin for other CPU kinds, where a
+    falling humanoid's rollout differs in the last bits and grows apart."""
     from mhc_core.evaluation.metrics import failed_frames
     from mhc_core.evaluation.stage1 import track_clip
     from mhc_core.paths import REPO_ROOT
 
-    ex = MHCExecutor(str(REPO_ROOT / "checkpoints" / "clip_teacher_fall_backward.pt"), n=1, seed=0)
-    body, g = track_clip(ex, "Fall_Backward")
+    ex = MHCExecutor(str(REPO_ROOT / "checkpoints" / teacher), n=1, seed=0)
+    body, g = track_clip(ex, name)
     assert failed_frames(body, g).sum() < 30
-    assert body[-1, 0, 2] > 0.5  # up again at the clip's end (its pelvis: 0.67 m)
+    assert body[-1, 0, 2] > 0.5  # up again at the clip's end
     ex.close()
