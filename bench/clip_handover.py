@@ -24,7 +24,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 
 from mhc_core.directives.builders import clip  # noqa: E402
 from mhc_core.evaluation.metrics import failed_frames, runs_of  # noqa: E402
-from mhc_core.evaluation.stage1 import _body_positions, clip_reference  # noqa: E402
+from mhc_core.evaluation.stage1 import tracked_positions  # noqa: E402
 from mhc_core.executor import MHCExecutor  # noqa: E402
 from mhc_core.training.checkpoint import load_policy, world_differences  # noqa: E402
 from mhc_core.training.trajectory_teacher import TrajectoryTeacher  # noqa: E402
@@ -49,13 +49,7 @@ def handover(ex: MHCExecutor, then, name: str, at: int, offsets: np.ndarray | No
         ex.execute_batch([d] * ex.n, (d.length - at) * ex.control_dt)
     finally:
         ex.model = first
-    out = []
-    for i in range(ex.n):
-        g = clip_reference(ex, i)
-        body = _body_positions(ex, np.array(ex.trajectories[i].qpos))
-        k = min(len(g), len(body))
-        out.append(failed_frames(body[1:k], g[1:k]))  # frame 0, placed there, left out as track_clip does
-    return out
+    return [failed_frames(*tracked_positions(ex, i)) for i in range(ex.n)]
 
 
 def main() -> None:

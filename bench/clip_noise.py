@@ -6,10 +6,11 @@ Gaussian noise added to the policy's action means. One JSON line per checkpoint.
 
 Per clip and sigma: the rollouts (one at sigma 0, which is deterministic; `reps` seeded ones above)
 that succeed, and each one's failed frames. `--start F` begins each clip at its frame F instead of
-its first (a fall's way back up: `--clips Fall_Backward --start 80`; lifted onto the floor). A student's actions differ from its teacher's labels by a few hundredths (session 24);
-a clip the teacher passes only without noise is one a student is unlikely to pass. Since session 26
-the noise (MHCExecutor.perturb_actions) starts at the first step; the `*_noise.jsonl` files of
-sessions 24-25 left the first step noise-free.
+its first (a fall's way back up: `--clips Fall_Backward --start 80`; lifted onto the floor). A
+student's actions differ from its teacher's labels by a few hundredths (session 24); a clip the
+teacher passes only without noise is one a student is unlikely to pass. Since session 26 the noise
+(MHCExecutor.perturb_actions) starts at the first step; the `*_noise.jsonl` files of sessions 24-25
+left the first step noise-free.
 """
 from __future__ import annotations
 

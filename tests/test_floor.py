@@ -50,7 +50,7 @@ def test_env_start_clearance_starts_a_lying_segment_on_the_floor(lib, floor):
     assert all(floor.penetration(q) == 0.0 for q in env.physics.qpos)
     assert env.physics.qpos[:, 2].min() > placed.physics.qpos[:, 2].min()
     with pytest.raises(ValueError, match="start_clearance"):
-        MHCEnv(dataclasses.replace(cfg, start_clearance=-1.0))
+        dataclasses.replace(cfg, start_clearance=-1.0)  # refused with the config, before any env is built
     placed.close(), env.close()
 
 

@@ -101,11 +101,9 @@ def _crouch(ex: MHCExecutor) -> dict:
             "stay_up_rate": float(np.mean([not o.state.fallen for o in out]))}
 
 
-def track_clip(ex: MHCExecutor, name: str, start: int = 0, humanoid: int = 0) -> tuple[np.ndarray, np.ndarray]:
+def track_clip(ex: MHCExecutor, name: str, start: int = 0) -> tuple[np.ndarray, np.ndarray]:
     """Every humanoid follows clip `name`'s full directive from its pose at frame `start` (on the
-    floor where the clip lies into it): humanoid `humanoid`'s (simulated, clip) global body
-    positions, (T, 17, 3) each, frame `start` (placed there) left out, as the evaluation harness
-    leaves it out."""
+    floor where the clip lies into it): humanoid 0's tracked positions (tracked_positions)."""
     d = clip(name)
     if not 0 <= start < d.length - 1:
         raise ValueError(f"track_clip: start must be a frame in [0, {d.length - 2}] of {name}, got {start}")
@@ -113,8 +111,15 @@ def track_clip(ex: MHCExecutor, name: str, start: int = 0, humanoid: int = 0) ->
     if start:
         d = d.slice(start, d.length)
     ex.execute_batch([d] * ex.n, d.duration)
+    return tracked_positions(ex, 0)
+
+
+def tracked_positions(ex: MHCExecutor, humanoid: int) -> tuple[np.ndarray, np.ndarray]:
+    """After a humanoid followed a directive from its reset: its (simulated, directive) global body
+    positions, (T, 17, 3) each, the first (placed there) left out, as the evaluation harness leaves
+    it out."""
     g = clip_reference(ex, humanoid)
-    body = _body_positions(ex, np.array([q for q in ex.trajectories[humanoid].qpos]))
+    body = _body_positions(ex, np.array(ex.trajectories[humanoid].qpos))
     # body[k] is the state after k steps, which the env compares with directive row k
     n = min(len(g), len(body))
     return body[1:n], g[1:n].copy()  # g: not a view of the env's rows, which the next reset rewrites

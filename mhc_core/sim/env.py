@@ -52,7 +52,7 @@ class EnvConfig:
     # Of the fallen starts, the share whose directive is replaced by the standing joystick facing the
     # pelvis's heading: what the Stage-1 get-up check and an FSM's idle after a fall ask.
     fallen_stand_prob: float = 0.0
-    # m: a start pose that reaches into the floor (the fall clips' lying frames, 10-25 cm; the
+    # m: a start pose that reaches into the floor (the fall clips' lying frames, 15-35 cm; the
     # rising pool's) is lifted until it is this far above it (sim/floor.py); None: placed as given,
     # as every config before session 30 ran (such a start is thrown up by the contact solver). The
     # dropped pool's settled poses rest 0-15 mm into it (contact softness) and are lifted too: they
@@ -80,6 +80,10 @@ class EnvConfig:
     clip_weight_scale: dict[str, float] | None = None
     nthread: int = 2
     seed: int = 0
+
+    def __post_init__(self):
+        if self.start_clearance is not None and not self.start_clearance >= 0:
+            raise ValueError(f"env.start_clearance must be >= 0 m (or null), got {self.start_clearance}")
 
     def driven(self, **changes) -> "EnvConfig":
         """This configuration as evaluation and the executor run it: the caller sets every
@@ -123,8 +127,6 @@ class MHCEnv:
         self.action_map = ActionMap(self.model, cfg.actions)
         self.fallen_pool = FallenPool.get(self.model, cfg.physics) if cfg.fallen_init_prob > 0 else None
         self.rising_pool = rising_frames(self.lib) if cfg.fallen_init_prob > 0 and cfg.rising_start_prob > 0 else None
-        if cfg.start_clearance is not None and not cfg.start_clearance >= 0:
-            raise ValueError(f"env.start_clearance must be >= 0 m (or null), got {cfg.start_clearance}")
         self.floor = FloorClearance(self.model) if cfg.start_clearance is not None else None
         self.max_len = cfg.episode.length
         pad = self.max_len + max(cfg.window) + 1

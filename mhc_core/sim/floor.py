@@ -1,6 +1,6 @@
 """Start poses clear of the floor.
 
-The mocap's bodies are not our capsules: lying, the fall clips reach 10-25 cm into the floor (the
+The mocap's bodies are not our capsules: lying, the fall clips reach 15-35 cm into the floor (the
 upper arm, torso and sword hilt; `python bench/floor_penetration.py`), and a humanoid placed there
 is thrown up by the contact solver (Fall_Backward's frame 95: the pelvis from 0.22 to 1.19 m in a
 third of a second). A start lifted by its deepest penetration touches the floor instead, as
