@@ -8,6 +8,7 @@ import torch
 
 from mhc_core import config as config_io
 from mhc_core.motion.clip import short_name
+from mhc_core.motion.library import load_library
 from mhc_core.paths import REPO_ROOT
 from mhc_core.training.checkpoint import CheckpointError, load_policy, save_policy
 from mhc_core.training.config import TrainConfig
@@ -276,8 +277,8 @@ def test_a_trajectory_teacher_labels_its_clips_full_episodes_down_or_not_by_fram
         assert torch.allclose(labels[row], expect, atol=1e-6), row
     with pytest.raises(ValueError, match="clip frame"):
         teachers.route(down, episodes, clips)
-    with pytest.raises(ValueError, match="fall.npz is for clip 'Fall_Backward', which env.clips does not draw"):
-        Teachers(cfg, SMOKE.env)  # Idle_Ready alone
+    with pytest.raises(ValueError, match=r"trajectory_teachers\[.*fall.npz'\]: the env does not draw Fall_Backward"):
+        Teachers(cfg, SMOKE.env).check_clips(load_library(SMOKE.env.clips))  # Idle_Ready alone
     twice = DistillConfig(walk_teacher=walk, trajectory_teachers=(str(path), str(path)))
     with pytest.raises(ValueError, match="two files for one clip"):
         Teachers(twice, falls)
@@ -324,8 +325,22 @@ def test_a_frame_teacher_labels_its_clips_full_episodes_from_its_first_frame_dow
     assert Teachers(both, falls).route(down, episodes, clips, frames, pool).tolist() == [3, 2, 3, 0, 1, 1]
     with pytest.raises(ValueError, match="clip frame"):
         teachers.route(down, episodes, clips)
-    with pytest.raises(ValueError, match="does not draw Fall_Backward"):
-        Teachers(cfg, SMOKE.env)
+    teachers.check_clips(load_library(falls.clips))
+    with pytest.raises(ValueError, match=r"frame_teachers\[.*r.pt'\]: the env does not draw Fall_Backward"):
+        Teachers(cfg, SMOKE.env).check_clips(load_library(SMOKE.env.clips))
+    typo = DistillConfig(walk_teacher=walk, frame_teachers={rise: {"Fall_Backwards": 0}})
+    with pytest.raises(ValueError, match="does not draw Fall_Backwards"):  # all 87 drawn (env.clips null)
+        Teachers(typo, falls).check_clips(load_library(None))
+    lengths = {c.name: c.n_frames for c in load_library(falls.clips).clips}
+    end = lengths["RL_Avatar_Fall_Backward_Motion"]
+    late = DistillConfig(walk_teacher=walk, frame_teachers={rise: {"Fall_Backward": end}})
+    with pytest.raises(ValueError, match=f"Fall_Backward from frame {end} \\(of {end}\\): past the clip's end"):
+        Teachers(late, falls).check_clips(load_library(falls.clips))
+    Teachers(dataclasses.replace(late, frame_teachers={rise: {"Fall_Backward": end - 1}}), falls).check_clips(
+        load_library(falls.clips))
+    strays = DistillConfig(walk_teacher=walk, clip_teachers={rise: ("Taunt_Roar",)})
+    with pytest.raises(ValueError, match=r"clip_teachers\[.*\]: the env does not draw Taunt_Roar"):
+        Teachers(strays, falls).check_clips(load_library(falls.clips))
     other = str(_teacher(tmp_path / "o.pt", 5))
     two = DistillConfig(walk_teacher=walk, frame_teachers={rise: {"Fall_Backward": 70}, other: {"Fall_Backward": 0}})
     with pytest.raises(ValueError, match="two teachers for one clip"):
@@ -383,6 +398,9 @@ def test_a_distilling_run_routes_by_clip_through_the_env(tmp_path):
     assert all((routes == 2).all() for _, routes in seen)
     assert trainer.buffer.size == cfg.ppo.steps_per_env * cfg.env.n_envs
     trainer.env.close()
+    stray = dataclasses.replace(cfg, distill=dataclasses.replace(cfg.distill, clip_teachers={clip: ("Taunt_Roar",)}))
+    with pytest.raises(ValueError, match="the env does not draw Taunt_Roar"):
+        DistillTrainer(stray, tmp_path / "stray")
 
 
 def test_a_teacher_from_another_world_is_a_clear_error(tmp_path):

@@ -33,6 +33,7 @@ from torch import nn
 from mhc_core.directives.layout import LAYOUT
 from mhc_core.directives.masks import PRESETS, preset
 from mhc_core.motion.clip import short_name
+from mhc_core.motion.library import MotionLibrary
 from mhc_core.sim.actions import ActionConfig, ActionMap, rising_rows
 from mhc_core.sim.env import EnvConfig, MHCEnv
 from mhc_core.sim.observations import directive_root_heights, narrowed
@@ -150,17 +151,14 @@ def load_teacher(path: str, env_cfg: EnvConfig, field: str) -> tuple[ActorCritic
     return teacher, teacher_env.actions
 
 
-def _trajectory_teacher(path: str, env_cfg: EnvConfig, trained_on: set[str] | None):
-    """A trajectory teacher file checked against its controller and this run: (the file's
-    contents, its controller, the controller's action mapping)."""
+def _trajectory_teacher(path: str, env_cfg: EnvConfig):
+    """A trajectory teacher file checked against its controller and this run's observations and
+    world: (the file's contents, its controller, the controller's action mapping)."""
     t = TrajectoryTeacher.load(path)
     t.check_controller(path)
     teacher, actions = load_teacher(t.checkpoint, env_cfg, f"trajectory_teachers[{path!r}]")
     if t.offsets.shape[1] != teacher.n_actions:
         raise CheckpointError(f"{path}: offsets of {t.offsets.shape[1]} actions for a controller of {teacher.n_actions}")
-    if trained_on is not None and short_name(t.clip) not in trained_on:
-        raise ValueError(f"distill.trajectory_teachers: {path} is for clip '{t.clip}', which env.clips does not "
-                         "draw: it would label nothing")
     return t, teacher, actions
 
 
@@ -182,13 +180,7 @@ class Teachers:
         named = [c for firsts in self.by_frames for c in firsts]
         if len(set(named)) != len(named):
             raise ValueError(f"distill.frame_teachers: two teachers for one clip ({', '.join(sorted(named))})")
-        trained_on = None if env_cfg.clips is None else {short_name(c) for c in env_cfg.clips}
-        for path, firsts in zip(cfg.frame_teachers or {}, self.by_frames):
-            undrawn = sorted(set(firsts) - trained_on) if trained_on is not None else []
-            if undrawn:
-                raise ValueError(f"distill.frame_teachers[{path!r}]: env.clips does not draw {', '.join(undrawn)}: "
-                                 "it would label nothing there")
-        on_trajectory = [_trajectory_teacher(path, env_cfg, trained_on) for path in cfg.trajectory_teachers or ()]
+        on_trajectory = [_trajectory_teacher(path, env_cfg) for path in cfg.trajectory_teachers or ()]
         self.trajectories = [t for t, _, _ in on_trajectory]
         clips_named = [short_name(t.clip) for t in self.trajectories]
         if len(set(clips_named)) != len(clips_named):
@@ -201,6 +193,27 @@ class Teachers:
         self.first_trajectory_route = self.first_frame_route + len(on_frames)
         self.student_actions = env_cfg.actions
         self._maps: dict[ActionConfig, ActionMap] = {}
+        # each teacher's clips and the first frame it labels on each, by config field, for check_clips
+        self._named = {"clip_teachers": {path: dict.fromkeys(clips, 0)
+                                         for path, clips in zip(cfg.clip_teachers or {}, self.by_clips)},
+                       "frame_teachers": dict(zip(cfg.frame_teachers or {}, self.by_frames)),
+                       "trajectory_teachers": {path: {short_name(t.clip): 0}
+                                               for path, t in zip(cfg.trajectory_teachers or (), self.trajectories)}}
+
+    def check_clips(self, lib: MotionLibrary) -> None:
+        """Refuses a teacher named for a clip that `lib` (the run's env's: env.clips, or all 87)
+        does not hold, or a first frame at or past its clip's end: either would label nothing."""
+        lengths = {short_name(name): clip.n_frames for name, clip in zip(lib.names, lib.clips)}
+        for field, teachers in self._named.items():
+            for path, firsts in teachers.items():
+                missing = sorted(c for c in firsts if c not in lengths)
+                if missing:
+                    raise ValueError(f"distill.{field}[{path!r}]: the env does not draw {', '.join(missing)} "
+                                     f"(env.clips): it would label nothing there")
+                past = sorted(f"{c} from frame {f} (of {lengths[c]})" for c, f in firsts.items() if f >= lengths[c])
+                if past:
+                    raise ValueError(f"distill.{field}[{path!r}]: {', '.join(past)}: past the clip's end, "
+                                     "it would label nothing there")
 
     @property
     def needs_clips(self) -> bool:
