@@ -14,7 +14,7 @@ def test_the_raster_reads_passes_in_iteration_order_and_measures_how_often_a_pas
     import numpy as np
     import pytest
 
-    from bench.clip_check_raster import pass_table, persistence
+    from bench.clip_check_raster import block_passes, pass_table, persistence
 
     def row(k, a, b):
         return {"iteration": k, "clips": {"A": [90, a], "B": [300, b]}}
@@ -29,5 +29,8 @@ def test_the_raster_reads_passes_in_iteration_order_and_measures_how_often_a_pas
     np.testing.assert_allclose(stats["pass_after_pass"], [2 / 3, 0.0])
     never = persistence(np.array([[False], [False]]))["pass_after_pass"]
     assert np.isnan(never).all()
+    assert block_passes(passed, 3).tolist() == [[3, 1], [0, 1]]  # the last block shorter
+    with pytest.raises(ValueError, match="at least 1"):
+        block_passes(passed, 0)
     with pytest.raises(ValueError, match="no snapshots"):
         pass_table({"snapshots": "runs/x", "rows": []})

@@ -277,7 +277,7 @@ def test_a_trajectory_teacher_labels_its_clips_full_episodes_down_or_not_by_fram
         assert torch.allclose(labels[row], expect, atol=1e-6), row
     with pytest.raises(ValueError, match="clip frame"):
         teachers.route(down, episodes, clips)
-    with pytest.raises(ValueError, match=r"trajectory_teachers\[.*fall.npz'\]: the env does not draw Fall_Backward"):
+    with pytest.raises(ValueError, match=r"trajectory_teachers\[.*fall.npz'\]: no clip Fall_Backward in the env's library \(1 clips"):
         Teachers(cfg, SMOKE.env).check_clips(load_library(SMOKE.env.clips))  # Idle_Ready alone
     twice = DistillConfig(walk_teacher=walk, trajectory_teachers=(str(path), str(path)))
     with pytest.raises(ValueError, match="two files for one clip"):
@@ -326,10 +326,10 @@ def test_a_frame_teacher_labels_its_clips_full_episodes_from_its_first_frame_dow
     with pytest.raises(ValueError, match="clip frame"):
         teachers.route(down, episodes, clips)
     teachers.check_clips(load_library(falls.clips))
-    with pytest.raises(ValueError, match=r"frame_teachers\[.*r.pt'\]: the env does not draw Fall_Backward"):
+    with pytest.raises(ValueError, match=r"frame_teachers\[.*r.pt'\]: no clip Fall_Backward in the env's library"):
         Teachers(cfg, SMOKE.env).check_clips(load_library(SMOKE.env.clips))
     typo = DistillConfig(walk_teacher=walk, frame_teachers={rise: {"Fall_Backwards": 0}})
-    with pytest.raises(ValueError, match="does not draw Fall_Backwards"):  # all 87 drawn (env.clips null)
+    with pytest.raises(ValueError, match="no clip Fall_Backwards .*did you mean Fall_Backward"):  # all 87 drawn (env.clips null)
         Teachers(typo, falls).check_clips(load_library(None))
     lengths = {c.name: c.n_frames for c in load_library(falls.clips).clips}
     end = lengths["RL_Avatar_Fall_Backward_Motion"]
@@ -338,8 +338,11 @@ def test_a_frame_teacher_labels_its_clips_full_episodes_from_its_first_frame_dow
         Teachers(late, falls).check_clips(load_library(falls.clips))
     Teachers(dataclasses.replace(late, frame_teachers={rise: {"Fall_Backward": end - 1}}), falls).check_clips(
         load_library(falls.clips))
+    long_late = DistillConfig(walk_teacher=walk, frame_teachers={rise: {"RL_Avatar_Fall_Backward_Motion": end}})
+    with pytest.raises(ValueError, match="past the clip's end"):  # the data set's long name, the same clip
+        Teachers(long_late, falls).check_clips(load_library(falls.clips))
     strays = DistillConfig(walk_teacher=walk, clip_teachers={rise: ("Taunt_Roar",)})
-    with pytest.raises(ValueError, match=r"clip_teachers\[.*\]: the env does not draw Taunt_Roar"):
+    with pytest.raises(ValueError, match=r"clip_teachers\[.*\]: no clip Taunt_Roar in the env's library"):
         Teachers(strays, falls).check_clips(load_library(falls.clips))
     other = str(_teacher(tmp_path / "o.pt", 5))
     two = DistillConfig(walk_teacher=walk, frame_teachers={rise: {"Fall_Backward": 70}, other: {"Fall_Backward": 0}})
@@ -399,7 +402,7 @@ def test_a_distilling_run_routes_by_clip_through_the_env(tmp_path):
     assert trainer.buffer.size == cfg.ppo.steps_per_env * cfg.env.n_envs
     trainer.env.close()
     stray = dataclasses.replace(cfg, distill=dataclasses.replace(cfg.distill, clip_teachers={clip: ("Taunt_Roar",)}))
-    with pytest.raises(ValueError, match="the env does not draw Taunt_Roar"):
+    with pytest.raises(ValueError, match="no clip Taunt_Roar in the env's library"):
         DistillTrainer(stray, tmp_path / "stray")
 
 

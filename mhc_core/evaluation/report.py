@@ -251,7 +251,7 @@ def write_report(d: str | Path, videos: bool = True, video_seconds: float = 4.0,
     L += _group_table(res, "complete-joints", [joint_group(f) for f in JOINT_FRACTIONS], "Masked joints") + [""]
     L += ["## Imitation by whether a physical body can follow the clip", "",
           "A clip whose centre of mass drops faster than free fall (`python bench/clip_feasibility.py`) is one no "
-          "simulated humanoid keeps up with, whatever its controller.", ""]
+          "simulated humanoid follows exactly, whatever its controller: it passes only by anticipating the drop.", ""]
     L += _feasibility_table(res) + [""]
     L += ["## Sub-groups of catch-up and held-out", ""]
     L += _group_table(res, "catchup", ["pose", "fallen"], "Start") + [""]

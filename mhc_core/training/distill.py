@@ -25,6 +25,7 @@ settles in, distilled so that the plain standing directive gets it up.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from difflib import get_close_matches
 
 import numpy as np
 import torch
@@ -208,8 +209,11 @@ class Teachers:
             for path, firsts in teachers.items():
                 missing = sorted(c for c in firsts if c not in lengths)
                 if missing:
-                    raise ValueError(f"distill.{field}[{path!r}]: the env does not draw {', '.join(missing)} "
-                                     f"(env.clips): it would label nothing there")
+                    close = get_close_matches(missing[0], lengths, n=3)
+                    hint = f"; did you mean {', '.join(close)}?" if close else ""
+                    raise ValueError(f"distill.{field}[{path!r}]: no clip {', '.join(missing)} in the env's library "
+                                     f"({len(lengths)} clips: env.clips, or all when it is null): it would label "
+                                     f"nothing there{hint}")
                 past = sorted(f"{c} from frame {f} (of {lengths[c]})" for c, f in firsts.items() if f >= lengths[c])
                 if past:
                     raise ValueError(f"distill.{field}[{path!r}]: {', '.join(past)}: past the clip's end, "
