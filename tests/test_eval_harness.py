@@ -149,3 +149,12 @@ def test_report_renders_short_small_captioned_videos(tmp_path, pd):
     assert len(frames) == 3 and frames[0].shape == (240, 320, 3)  # 0.1 s at 30 Hz, 320x240
     assert (tmp_path / "videos" / "imitation-pd_worst.mp4").is_file()
     assert "| Imitation | pd baseline (no policy) | [best](videos/imitation-pd_best.mp4)" in text
+
+
+def test_the_report_labels_a_checkpoints_samples_as_its_last_runs():
+    from mhc_core.evaluation.report import controller_label
+
+    ours = {"imitation": {"controller": {"name": "checkpoints/mhc_policy.pt", "samples": 561152}}}
+    assert controller_label("", ours) == "Ours (checkpoints/mhc_policy.pt, 0.6M samples in its last run)"
+    assert controller_label("", {"imitation": {"controller": {"name": "runs/x/policy.pt"}}}) == "Ours (x/policy.pt)"
+    assert controller_label("-pd", ours) == "PD baseline (no policy)"

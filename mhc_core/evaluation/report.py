@@ -42,7 +42,8 @@ def controller_label(tag: str, results: dict[str, dict]) -> str:
     if tag == "":
         r = next(iter(results.values()))
         c = r["controller"]
-        extra = f", {c['samples'] / 1e6:.1f}M samples" if c.get("samples") else ""
+        # a checkpoint records the samples of the run that saved it, not of the runs it was started from
+        extra = f", {c['samples'] / 1e6:.1f}M samples in its last run" if c.get("samples") else ""
         return f"Ours ({Path(c['name']).parent.name}/{Path(c['name']).name}{extra})"
     return f"{tag[1:].upper()} baseline (no policy)"
 
