@@ -87,23 +87,27 @@ def test_the_committed_clip_teachers_track_their_clips_whole(teacher, clips):
     ex.close()
 
 
-@pytest.mark.parametrize("teacher, name", [
+@pytest.mark.parametrize("teacher, name, bound", [
     # configs/stage1_fall_teacher_whole.yaml's snapshot 250 (session 30): 13 failed frames on the clip
     # check's rollout, 8-20 under noise on its action means, against the session-25 controller's 101
-    ("clip_teacher_fall_backward.pt", "Fall_Backward"),
+    ("clip_teacher_fall_backward.pt", "Fall_Backward", 30),
     # configs/stage1_fall_left_teacher_whole.yaml's snapshot 700 (session 30): 0, and 0-18 under noise,
     # against the session-30 controller's 130
-    ("clip_teacher_fall_left.pt", "Fall_Left"),
+    ("clip_teacher_fall_left.pt", "Fall_Left", 30),
+    # configs/stage1_fall_right_teacher_whole.yaml's snapshot 910 (session 31): 9, and 0-40 under noise,
+    # against the session-31 controller's 137
+    ("clip_teacher_fall_right.pt", "Fall_Right", 60),
 ])
-def test_the_fall_teachers_follow_their_fall_and_rise(teacher, name):
-    """The rule allows 17 and 18 failed frames; the bound keeps a margin for other CPU kinds, where a
-    falling humanoid's rollout differs in the last bits and grows apart."""
+def test_the_fall_teachers_follow_their_fall_and_rise(teacher, name, bound):
+    """The rule allows 17, 18 and 19 failed frames; the bound keeps a margin for other CPU kinds, where
+    a falling humanoid's rollout differs in the last bits and grows apart (the wider the noisier the
+    teacher's rollouts here)."""
     from mhc_core.evaluation.metrics import failed_frames
     from mhc_core.evaluation.stage1 import track_clip
     from mhc_core.paths import REPO_ROOT
 
     ex = MHCExecutor(str(REPO_ROOT / "checkpoints" / teacher), n=1, seed=0)
     body, g = track_clip(ex, name)
-    assert failed_frames(body, g).sum() < 30
+    assert failed_frames(body, g).sum() < bound
     assert body[-1, 0, 2] > 0.5  # up again at the clip's end
     ex.close()
