@@ -29,14 +29,13 @@ from mhc_core.evaluation.metrics import failed_frames  # noqa: E402
 from mhc_core.evaluation.rollout import policy_actions  # noqa: E402
 from mhc_core.evaluation.stage1 import tracked_positions  # noqa: E402
 from mhc_core.executor import MHCExecutor  # noqa: E402
-from mhc_core.training.checkpoint import load_policy  # noqa: E402
 from mhc_core.training.distill import DistillConfig, Teachers  # noqa: E402
 
 
-def teacher_of(student: str, teacher: str) -> Teachers:
-    """`teacher` as the one teacher of `student`'s DAgger (every row routed to it), in fp32."""
-    _, student_env, _ = load_policy(student)
-    teachers = Teachers(DistillConfig(walk_teacher=teacher), student_env)
+def teacher_of(ex: MHCExecutor, teacher: str) -> Teachers:
+    """`teacher` as the one teacher of the executor's policy in DAgger (every row routed to it), in
+    fp32; the executor's env config keeps the student's actions, observations and world."""
+    teachers = Teachers(DistillConfig(walk_teacher=teacher), ex.env.cfg)
     teachers.walk.actor.bf16 = False
     return teachers
 
@@ -63,8 +62,8 @@ def main() -> None:
     ap.add_argument("--clips", required=True, help="comma-separated clip names")
     ap.add_argument("--sigma", type=float, default=0.02, help="the gap per action a step is counted above")
     args = ap.parse_args()
-    teachers = teacher_of(args.student, args.teacher)
     ex = MHCExecutor(args.student, n=1, seed=0)
+    teachers = teacher_of(ex, args.teacher)
     for name in args.clips.split(","):
         gap, body, g = rollout_gap(ex, teachers, name)
         per_step = np.sqrt((gap ** 2).mean(axis=1))
