@@ -52,16 +52,20 @@ def test_the_label_buffer_keeps_the_last_samples_and_round_trips():
     buf.add(torch.arange(6., 14.).reshape(4, 2), torch.tensor([[3.], [4.], [5.], [6.]]), torch.tensor([False] * 4))
     assert buf.size == 5 and sorted(buf.target[:, 0].tolist()) == [2., 3., 4., 5., 6.]
     buf.add(torch.tensor([[14., 15.]]), torch.tensor([[7.]]), torch.tensor([False]), torch.tensor([True]))
-    obs, target, down, raised = buf.sample(50, torch.Generator().manual_seed(0))
+    buf.add(torch.tensor([[16., 17.]]), torch.tensor([[8.]]), torch.tensor([False]), None, torch.tensor([3.]))
+    obs, target, down, raised, weight = buf.sample(50, torch.Generator().manual_seed(0))
     assert torch.equal(obs[:, 0], 2 * target[:, 0])  # samples stay together
     assert torch.equal(down, target[:, 0] == 2) and torch.equal(raised, target[:, 0] == 7)
+    assert torch.equal(weight, torch.where(target[:, 0] == 8, 3.0, 1.0))
     again = LabelBuffer(5, 2, 1)
     again.load_state_dict(buf.state_dict())
     assert torch.equal(again.obs, buf.obs) and torch.equal(again.down, buf.down)
-    assert torch.equal(again.raised, buf.raised) and again.pos == buf.pos and again.size == buf.size
-    old = {k: v for k, v in buf.state_dict().items() if k != "raised"}  # saved before distill.rise_height
+    assert torch.equal(again.raised, buf.raised) and torch.equal(again.weight, buf.weight)
+    assert again.pos == buf.pos and again.size == buf.size
+    # saved before distill.rise_height and distill.clip_weights
+    old = {k: v for k, v in buf.state_dict().items() if k not in ("raised", "weight")}
     again.load_state_dict(old)
-    assert not again.raised.any()
+    assert not again.raised.any() and (again.weight == 1).all()
     with pytest.raises(CheckpointError, match="does not fit"):
         LabelBuffer(4, 2, 1).load_state_dict(buf.state_dict())
 
@@ -202,6 +206,52 @@ def test_rise_weight_weighs_the_raised_labels_in_the_loss():
     assert weighted["distill_loss"] > plain["distill_loss"] * 2
     with pytest.raises(ValueError, match="rise_weight"):
         DistillConfig(walk_teacher="w.pt", rise_weight=0.0)
+
+
+def test_clip_weights_weigh_the_labels_in_the_loss():
+    def log_after_one_step(clip_weights):
+        torch.manual_seed(0)
+        model = ActorCritic(SMOKE.env.obs_size, 1, SMOKE.network)
+        buf = LabelBuffer(64, SMOKE.env.obs_size, 1)
+        heavy = torch.arange(64) < 8
+        weight = torch.where(heavy, 10.0, 1.0) if clip_weights else None
+        buf.add(torch.randn(64, SMOKE.env.obs_size), torch.where(heavy, 5.0, 0.0)[:, None],
+                torch.zeros(64, dtype=torch.bool), None, weight)
+        cfg = DistillConfig(walk_teacher="w.pt", clip_teachers={"c.pt": ("Taunt_Roar",)}, clip_weights=clip_weights,
+                            minibatch=64, buffer=64, updates=1)
+        return distill_update(model, torch.optim.SGD(model.actor.parameters(), lr=0.0), buf, cfg,
+                              torch.Generator().manual_seed(0))
+    plain, weighted = log_after_one_step(None), log_after_one_step({"Taunt_Roar": 10.0})
+    # the same per-row errors; the weighted rows (the large ones) count ten times in the loss
+    assert plain["distill_loss_weighted"] == ""
+    assert weighted["distill_loss_weighted"] > 20  # ~25 (5 squared) where the fresh head is near 0
+    assert weighted["distill_loss"] > plain["distill_loss"] * 2
+    for bad in (0.0, -1.0, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="clip_weights must be positive and finite"):
+            DistillConfig(walk_teacher="w.pt", clip_teachers={"c.pt": ("Taunt_Roar",)}, clip_weights={"Taunt_Roar": bad})
+    with pytest.raises(ValueError, match="clip_weights needs a clip, frame or trajectory teacher"):
+        DistillConfig(walk_teacher="w.pt", clip_weights={"Taunt_Roar": 2.0})
+
+
+def test_clip_weights_weigh_only_the_rows_their_clips_teachers_label(tmp_path):
+    walk, getup, clip, fall = (str(_teacher(tmp_path / f"{n}.pt", seed)) for n, seed in
+                               (("w", 1), ("g", 2), ("c", 3), ("f", 4)))
+    cfg = DistillConfig(walk_teacher=walk, getup_teacher=getup, clip_teachers={clip: ("Atk_SlashRight", "Taunt_Roar")},
+                        frame_teachers={fall: {"Fall_Left": 0}},
+                        clip_weights={"RL_Avatar_Taunt_Roar_Motion": 4.0, "Fall_Left": 2.0})
+    teachers = Teachers(cfg, SMOKE.env)
+    episodes = ["full", "full", "full+joints", "full", "full", "full"]
+    clips = ["Taunt_Roar", "Atk_SlashRight", "Taunt_Roar", "Taunt_Roar", "RL_Avatar_Fall_Left_Motion", "Fall_Left"]
+    down = np.array([False, False, False, True, True, False])
+    route = teachers.route(down, episodes, clips, np.array([5, 5, 5, 5, 5, 5]), np.zeros(6, bool))
+    assert route.tolist() == [2, 2, 0, 1, 3, 3]
+    # Roar's clip teacher's row, not the walking teacher's row of it (joints masked) nor the get-up
+    # teacher's (down); Fall_Left's frame teacher's rows, down or not, under either name
+    assert teachers.weights(route, clips).tolist() == [4.0, 1.0, 1.0, 1.0, 2.0, 2.0]
+    assert Teachers(dataclasses.replace(cfg, clip_weights=None), SMOKE.env).weights(route, clips) is None
+    with pytest.raises(ValueError, match=r"clip_weights: no clip, frame or trajectory teacher labels Fall_Right "
+                                         r"\(they label Atk_SlashRight, Fall_Left, Taunt_Roar\)"):
+        Teachers(dataclasses.replace(cfg, clip_weights={"Fall_Right": 2.0}), SMOKE.env)
 
 
 def test_a_label_teacher_labels_its_episodes_states_that_are_not_down(tmp_path):

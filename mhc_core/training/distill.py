@@ -65,6 +65,10 @@ class DistillConfig:
     # yet, under a directive whose root height stands (given, >= GOT_UP_PELVIS); None: as given
     rise_height: float | None = None
     rise_weight: float = 1.0  # the loss weight of those labels (they are ~1% of the samples)
+    # clip -> the loss weight of the labels a clip, frame or trajectory teacher gives on that clip
+    # (4-10% of the rows together, where the student's action means stay 0.06-0.13 from its teachers'
+    # per action: bench/student_gap.py); None: all labels weigh 1 (rise_weight aside)
+    clip_weights: dict[str, float] | None = None
     # A mask preset (directives/masks.py) the get-up teacher sees the directives of the states down
     # through, narrowed from each row's own mask, where the directive stands (teacher_view); None: as
     # given. Get-up teachers rise from the ground under a root directive and lie still under a
@@ -96,38 +100,47 @@ class DistillConfig:
             raise ValueError("distill.down_view needs distill.getup_teacher (which labels the states down)")
         if not self.rise_weight > 0:
             raise ValueError(f"distill.rise_weight must be positive, got {self.rise_weight}")
+        bad = {c: w for c, w in (self.clip_weights or {}).items() if not 0 < w < float("inf")}
+        if bad:
+            raise ValueError(f"distill.clip_weights must be positive and finite, got {bad}")
+        if self.clip_weights and not (self.clip_teachers or self.frame_teachers or self.trajectory_teachers):
+            raise ValueError("distill.clip_weights needs a clip, frame or trajectory teacher (whose labels they weigh)")
         if not 0 < self.minibatch <= self.buffer:
             raise ValueError(f"distill.minibatch must be in (0, buffer={self.buffer}], got {self.minibatch}")
 
 
 class LabelBuffer:
-    """The last `capacity` (observation, teacher action, down, raised) samples: whether the state was
-    down (env.down) and whether its label is for a raised directive (teacher_view)."""
+    """The last `capacity` (observation, teacher action, down, raised, weight) samples: whether the
+    state was down (env.down), whether its label is for a raised directive (teacher_view), and the
+    label's loss weight (distill.clip_weights: Teachers.weights)."""
 
     def __init__(self, capacity: int, obs_size: int, n_actions: int):
         self.obs = torch.zeros(capacity, obs_size)
         self.target = torch.zeros(capacity, n_actions)
         self.down = torch.zeros(capacity, dtype=torch.bool)
         self.raised = torch.zeros(capacity, dtype=torch.bool)
+        self.weight = torch.ones(capacity)
         self.size, self.pos = 0, 0
 
-    def add(self, obs: torch.Tensor, target: torch.Tensor, down: torch.Tensor, raised: torch.Tensor | None = None) -> None:
+    def add(self, obs: torch.Tensor, target: torch.Tensor, down: torch.Tensor, raised: torch.Tensor | None = None,
+            weight: torch.Tensor | None = None) -> None:
         capacity = len(self.obs)
         idx = (self.pos + torch.arange(len(obs))) % capacity
         self.obs[idx], self.target[idx], self.down[idx] = obs, target, down
         self.raised[idx] = False if raised is None else raised
+        self.weight[idx] = 1.0 if weight is None else weight
         self.pos = int((self.pos + len(obs)) % capacity)
         self.size = min(capacity, self.size + len(obs))
 
     def sample(self, batch: int, generator: torch.Generator) -> tuple[torch.Tensor, ...]:
-        """(observations, targets, down, raised) of `batch` samples drawn with replacement."""
+        """(observations, targets, down, raised, weight) of `batch` samples drawn with replacement."""
         idx = torch.randint(self.size, (batch,), generator=generator)
-        return self.obs[idx], self.target[idx], self.down[idx], self.raised[idx]
+        return self.obs[idx], self.target[idx], self.down[idx], self.raised[idx], self.weight[idx]
 
     def state_dict(self) -> dict:
         n = self.size
         return {"obs": self.obs[:n].clone(), "target": self.target[:n].clone(), "down": self.down[:n].clone(),
-                "raised": self.raised[:n].clone(), "pos": self.pos}
+                "raised": self.raised[:n].clone(), "weight": self.weight[:n].clone(), "pos": self.pos}
 
     def load_state_dict(self, state: dict) -> None:
         n = len(state["obs"])
@@ -136,6 +149,7 @@ class LabelBuffer:
                                   f"{len(self.obs)} x {tuple(self.obs.shape[1:])} (distill.buffer changed?)")
         self.obs[:n], self.target[:n], self.down[:n] = state["obs"], state["target"], state["down"]
         self.raised[:n] = state.get("raised", False)  # a run from before distill.rise_height raised none
+        self.weight[:n] = state.get("weight", 1.0)  # and one from before distill.clip_weights weighed all alike
         self.size, self.pos = n, int(state["pos"])
 
 
@@ -190,7 +204,8 @@ class Teachers:
         own = labelled + on_clips + on_frames + on_trajectory  # (what routes to it, teacher, its action mapping) each
         self.by_route = [self.walk, self.getup, *(teacher for _, teacher, _ in own)]
         self.actions_by_route = [walk_actions, getup_actions, *(actions for _, _, actions in own)]
-        self.first_frame_route = 2 + len(labelled) + len(on_clips)
+        self.first_clip_route = 2 + len(labelled)
+        self.first_frame_route = self.first_clip_route + len(on_clips)
         self.first_trajectory_route = self.first_frame_route + len(on_frames)
         self.student_actions = env_cfg.actions
         self._maps: dict[ActionConfig, ActionMap] = {}
@@ -200,6 +215,12 @@ class Teachers:
                        "frame_teachers": dict(zip(cfg.frame_teachers or {}, self.by_frames)),
                        "trajectory_teachers": {path: {short_name(t.clip): 0}
                                                for path, t in zip(cfg.trajectory_teachers or (), self.trajectories)}}
+        self.clip_weights = {short_name(c): float(w) for c, w in (cfg.clip_weights or {}).items()}
+        taught = {c for teachers in self._named.values() for firsts in teachers.values() for c in firsts}
+        untaught = sorted(set(self.clip_weights) - taught)
+        if untaught:
+            raise ValueError(f"distill.clip_weights: no clip, frame or trajectory teacher labels {', '.join(untaught)} "
+                             f"(they label {', '.join(sorted(taught))}): the weight would weigh nothing")
 
     def check_clips(self, lib: MotionLibrary) -> None:
         """Refuses a teacher named for a clip that `lib` (the run's env's: env.clips, or all 87)
@@ -218,6 +239,15 @@ class Teachers:
                 if past:
                     raise ValueError(f"distill.{field}[{path!r}]: {', '.join(past)}: past the clip's end, "
                                      "it would label nothing there")
+
+    def weights(self, route: np.ndarray, clips: list[str] | None) -> np.ndarray | None:
+        """(N,) float32: each row's loss weight, distill.clip_weights' for the rows a clip, frame or
+        trajectory teacher labels (route >= first_clip_route) on a weighted clip, 1 elsewhere; None
+        without clip_weights."""
+        if not self.clip_weights:
+            return None
+        w = np.fromiter((self.clip_weights.get(short_name(c), 1.0) for c in clips), np.float32, len(clips))
+        return np.where(route >= self.first_clip_route, w, np.float32(1.0))
 
     @property
     def needs_clips(self) -> bool:
@@ -369,24 +399,25 @@ def teacher_view(obs: torch.Tensor, route: np.ndarray, env: MHCEnv, rise_height:
 def distill_update(model: ActorCritic, opt: torch.optim.Optimizer, buffer: LabelBuffer, cfg: DistillConfig,
                    generator: torch.Generator) -> dict[str, float]:
     """`cfg.updates` minibatch steps of the actor's mean toward the teachers' (squared error summed
-    over actions; a raised label weighs cfg.rise_weight). The normaliser stays the student's own:
-    the teachers normalise for themselves. Logs the loss, and apart the loss over the labels of
-    states down (how far the get-up is learnt) and over the raised labels."""
-    total, sums = 0.0, {"down": [0.0, 0], "raised": [0.0, 0]}
+    over actions; a raised label weighs cfg.rise_weight times its clip weight, LabelBuffer.weight).
+    The normaliser stays the student's own: the teachers normalise for themselves. Logs the loss, and
+    apart the loss over the labels of states down (how far the get-up is learnt), over the raised
+    labels and over the labels a clip weight other than 1 weighs."""
+    total, sums = 0.0, {"down": [0.0, 0], "raised": [0.0, 0], "weighted": [0.0, 0]}
     for _ in range(cfg.updates):
-        obs, target, down, raised = buffer.sample(cfg.minibatch, generator)
+        obs, target, down, raised, weight = buffer.sample(cfg.minibatch, generator)
         err = (model.act_mean(obs) - target).pow(2).sum(-1)
-        if cfg.rise_weight == 1.0:
+        if cfg.rise_weight == 1.0 and not cfg.clip_weights:
             loss = err.mean()
         else:
-            w = 1.0 + (cfg.rise_weight - 1.0) * raised.float()
+            w = (1.0 + (cfg.rise_weight - 1.0) * raised.float()) * weight
             loss = (w * err).sum() / w.sum()
         opt.zero_grad(set_to_none=True)
         loss.backward()
         nn.utils.clip_grad_norm_(model.actor.parameters(), cfg.max_grad_norm)
         opt.step()
         total += loss.item()
-        for key, rows in (("down", down), ("raised", raised)):
+        for key, rows in (("down", down), ("raised", raised), ("weighted", weight != 1.0)):
             sums[key][0] += err.detach()[rows].sum().item()
             sums[key][1] += int(rows.sum())
     return {"distill_loss": total / cfg.updates,

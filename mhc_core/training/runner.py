@@ -30,7 +30,7 @@ from mhc_core.training.style import StyleReward
 CSV_FIELDS = ("iteration", "samples", "wall_s", "samples_per_s", "reward", "track", "style", "episode_length",
               "fall_rate", "drift_rate", "getup_rate", "approx_kl", "clip_frac", "lr", "value_loss", "eval_success", "eval_mpjpe_mm",
               "blowups", "distill_loss", "distill_loss_down", "down_frac", "own_teacher_frac", "raised_frac",
-              "distill_loss_raised")
+              "distill_loss_raised", "distill_loss_weighted")
 
 
 class EpisodeTally:
@@ -283,8 +283,9 @@ class DistillTrainer(Trainer):
             own_steps += int((route >= 2).sum())
             seen, rows, masks = teacher_view(obs, route, env, self.cfg.distill.rise_height, self.cfg.distill.down_view)
             raised += int(rows.sum())
+            weight = self.teachers.weights(route, clips)
             self.buffer.add(obs, self.teachers.label(seen, route, env, masks, frames), torch.from_numpy(down),
-                            torch.from_numpy(rows))
+                            torch.from_numpy(rows), None if weight is None else torch.from_numpy(weight))
             action, _ = self.model.act(obs)
             out = env.step(action.numpy())
             obs = torch.from_numpy(out.obs)
