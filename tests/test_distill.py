@@ -7,6 +7,7 @@ import pytest
 import torch
 
 from mhc_core import config as config_io
+from mhc_core.directives.episodes import scaled_weights
 from mhc_core.motion.clip import short_name
 from mhc_core.motion.library import load_library
 from mhc_core.paths import REPO_ROOT
@@ -394,6 +395,10 @@ def test_a_frame_teacher_labels_its_clips_full_episodes_from_its_first_frame_dow
     strays = DistillConfig(walk_teacher=walk, clip_teachers={rise: ("Taunt_Roar",)})
     with pytest.raises(ValueError, match=r"clip_teachers\[.*\]: no clip Taunt_Roar in the env's library"):
         Teachers(strays, falls).check_clips(load_library(falls.clips))
+    lib = load_library(falls.clips)
+    with pytest.raises(ValueError, match=r"frame_teachers\[.*\]: env.clip_weight_scale sets Fall_Backward to 0"):
+        teachers.check_clips(lib, scaled_weights(lib, {"RL_Avatar_Fall_Backward_Motion": 0}))
+    teachers.check_clips(lib, scaled_weights(lib, {"Fall_Left": 0}))  # a clip no teacher of it labels
     other = str(_teacher(tmp_path / "o.pt", 5))
     two = DistillConfig(walk_teacher=walk, frame_teachers={rise: {"Fall_Backward": 70}, other: {"Fall_Backward": 0}})
     with pytest.raises(ValueError, match="two teachers for one clip"):
@@ -454,6 +459,10 @@ def test_a_distilling_run_routes_by_clip_through_the_env(tmp_path):
     stray = dataclasses.replace(cfg, distill=dataclasses.replace(cfg.distill, clip_teachers={clip: ("Taunt_Roar",)}))
     with pytest.raises(ValueError, match="no clip Taunt_Roar in the env's library"):
         DistillTrainer(stray, tmp_path / "stray")
+    unsampled = dataclasses.replace(cfg, env=dataclasses.replace(FALLS_ENV, n_envs=8, clip_weight_scale={"Fall_Left": 0}),
+                                    distill=dataclasses.replace(cfg.distill, clip_teachers={clip: ("Fall_Left",)}))
+    with pytest.raises(ValueError, match="sets Fall_Left to 0: the env never draws it"):
+        DistillTrainer(unsampled, tmp_path / "unsampled")
 
 
 def test_a_teacher_from_another_world_is_a_clear_error(tmp_path):

@@ -222,10 +222,12 @@ class Teachers:
             raise ValueError(f"distill.clip_weights: no clip, frame or trajectory teacher labels {', '.join(untaught)} "
                              f"(they label {', '.join(sorted(taught))}): the weight would weigh nothing")
 
-    def check_clips(self, lib: MotionLibrary) -> None:
+    def check_clips(self, lib: MotionLibrary, weights: np.ndarray | None = None) -> None:
         """Refuses a teacher named for a clip that `lib` (the run's env's: env.clips, or all 87)
-        does not hold, or a first frame at or past its clip's end: either would label nothing."""
+        does not hold, or never draws (`weights`: the env's clip sampling weights, scaled_weights'),
+        or a first frame at or past its clip's end: any of them would label nothing."""
         lengths = {short_name(name): clip.n_frames for name, clip in zip(lib.names, lib.clips)}
+        never = {short_name(name) for name, w in zip(lib.names, weights if weights is not None else lib.weights) if w <= 0}
         for field, teachers in self._named.items():
             for path, firsts in teachers.items():
                 missing = sorted(c for c in firsts if c not in lengths)
@@ -235,6 +237,10 @@ class Teachers:
                     raise ValueError(f"distill.{field}[{path!r}]: no clip {', '.join(missing)} in the env's library "
                                      f"({len(lengths)} clips: env.clips, or all when it is null): it would label "
                                      f"nothing there{hint}")
+                unsampled = sorted(c for c in firsts if c in never)
+                if unsampled:
+                    raise ValueError(f"distill.{field}[{path!r}]: env.clip_weight_scale sets {', '.join(unsampled)} "
+                                     "to 0: the env never draws it, so the teacher would label nothing there")
                 past = sorted(f"{c} from frame {f} (of {lengths[c]})" for c, f in firsts.items() if f >= lengths[c])
                 if past:
                     raise ValueError(f"distill.{field}[{path!r}]: {', '.join(past)}: past the clip's end, "

@@ -17,6 +17,7 @@ import torch
 from tqdm import tqdm
 
 from mhc_core.evaluation.quick import QuickEval
+from mhc_core.directives.episodes import scaled_weights
 from mhc_core.motion.library import load_library
 from mhc_core.sim.env import MHCEnv
 from mhc_core.training.checkpoint import CheckpointError, atomic_save, load_policy, save_policy
@@ -255,7 +256,8 @@ class DistillTrainer(Trainer):
         if not cfg.distill.enabled:
             raise ValueError("DistillTrainer needs distill.walk_teacher")
         self.teachers = Teachers(cfg.distill, cfg.env)
-        self.teachers.check_clips(load_library(cfg.env.clips))  # the env's library (cached), before it is built
+        lib = load_library(cfg.env.clips)  # the env's library (cached), checked before the env is built
+        self.teachers.check_clips(lib, scaled_weights(lib, cfg.env.clip_weight_scale))
         super().__init__(cfg, run_dir, resume)
 
     def _setup_learning(self) -> None:
