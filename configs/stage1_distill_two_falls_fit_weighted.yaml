@@ -5,4 +5,4 @@
 extends: stage1_distill_two_falls_fit_slashdown.yaml
 distill:
   clip_weights: {Atk_SlashDown: 4, Taunt_Roar: 4, Fall_Backward: 4, Fall_Left: 4}
-run: {name: stage1_distill_two_falls_fit_weighted, seed: 7, snapshot_every: 5, max_wall_s: 1200}
+run: {name: stage1_distill_two_falls_fit_weighted, seed: 7, snapshot_every: 5, max_samples: 409600, max_wall_s: 3000}
