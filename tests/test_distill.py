@@ -38,6 +38,12 @@ def _teacher(path, seed, env_cfg=SMOKE.env, scale=0.3):
     return path
 
 
+def _drawn(clips):
+    """check_clips' arguments for an env over `clips` at the data set's sampling weights."""
+    lib = load_library(clips)
+    return lib, lib.weights
+
+
 def _distill_cfg(tmp_path, iterations):
     teacher = _teacher(tmp_path / "teacher.pt", seed=1)
     run = dataclasses.replace(SMOKE.run, max_samples=iterations * 8 * 16, save_every=2, eval_every=100)
@@ -58,6 +64,10 @@ def test_the_label_buffer_keeps_the_last_samples_and_round_trips():
     assert torch.equal(obs[:, 0], 2 * target[:, 0])  # samples stay together
     assert torch.equal(down, target[:, 0] == 2) and torch.equal(raised, target[:, 0] == 7)
     assert torch.equal(weight, torch.where(target[:, 0] == 8, 3.0, 1.0))
+    evicting = LabelBuffer(2, 2, 1)
+    evicting.add(torch.zeros(2, 2), torch.zeros(2, 1), torch.tensor([False, False]), None, torch.tensor([3., 3.]))
+    evicting.add(torch.zeros(1, 2), torch.ones(1, 1), torch.tensor([False]))  # over the first weighted row
+    assert sorted(evicting.weight.tolist()) == [1.0, 3.0]
     again = LabelBuffer(5, 2, 1)
     again.load_state_dict(buf.state_dict())
     assert torch.equal(again.obs, buf.obs) and torch.equal(again.down, buf.down)
@@ -209,7 +219,7 @@ def test_rise_weight_weighs_the_raised_labels_in_the_loss():
         DistillConfig(walk_teacher="w.pt", rise_weight=0.0)
 
 
-def test_clip_weights_weigh_the_labels_in_the_loss():
+def test_clip_weights_weigh_the_labels_in_the_loss(tmp_path):
     def log_after_one_step(clip_weights):
         torch.manual_seed(0)
         model = ActorCritic(SMOKE.env.obs_size, 1, SMOKE.network)
@@ -220,13 +230,37 @@ def test_clip_weights_weigh_the_labels_in_the_loss():
                 torch.zeros(64, dtype=torch.bool), None, weight)
         cfg = DistillConfig(walk_teacher="w.pt", clip_teachers={"c.pt": ("Taunt_Roar",)}, clip_weights=clip_weights,
                             minibatch=64, buffer=64, updates=1)
-        return distill_update(model, torch.optim.SGD(model.actor.parameters(), lr=0.0), buf, cfg,
-                              torch.Generator().manual_seed(0))
-    plain, weighted = log_after_one_step(None), log_after_one_step({"Taunt_Roar": 10.0})
-    # the same per-row errors; the weighted rows (the large ones) count ten times in the loss
+        log = distill_update(model, torch.optim.SGD(model.actor.parameters(), lr=0.0), buf, cfg,
+                             torch.Generator().manual_seed(0))
+        obs, target, _, _, w = buf.sample(64, torch.Generator().manual_seed(0))  # the rows it drew
+        with torch.no_grad():
+            err = (model.act_mean(obs) - target).pow(2).sum(-1)
+        return log, err, w
+    (plain, err, ones), (weighted, same_err, w) = log_after_one_step(None), log_after_one_step({"Taunt_Roar": 10.0})
+    assert torch.equal(err, same_err) and (ones == 1).all() and set(w.tolist()) == {1.0, 10.0}
+    # the weighted mean of the same per-row errors: the weighted rows count ten times
+    assert plain["distill_loss"] == pytest.approx(err.mean().item(), rel=1e-5)
+    assert weighted["distill_loss"] == pytest.approx(((w * err).sum() / w.sum()).item(), rel=1e-5)
     assert plain["distill_loss_weighted"] == ""
-    assert weighted["distill_loss_weighted"] > 20  # ~25 (5 squared) where the fresh head is near 0
-    assert weighted["distill_loss"] > plain["distill_loss"] * 2
+    assert weighted["distill_loss_weighted"] == pytest.approx(err[w == 10].mean().item(), rel=1e-5)
+    # rows labelled under clip weights keep them when a resumed run's config drops the weights
+    resumed = DistillConfig(walk_teacher="w.pt", minibatch=64, buffer=64, updates=1)
+    buf = LabelBuffer(64, SMOKE.env.obs_size, 1)
+    buf.add(torch.randn(64, SMOKE.env.obs_size), torch.zeros(64, 1), torch.zeros(64, dtype=torch.bool), None,
+            torch.where(torch.arange(64) < 8, 10.0, 1.0))
+    torch.manual_seed(0)
+    model = ActorCritic(SMOKE.env.obs_size, 1, SMOKE.network)
+    log = distill_update(model, torch.optim.SGD(model.actor.parameters(), lr=0.0), buf, resumed,
+                         torch.Generator().manual_seed(0))
+    obs, target, _, _, w = buf.sample(64, torch.Generator().manual_seed(0))
+    with torch.no_grad():
+        err = (model.act_mean(obs) - target).pow(2).sum(-1)
+    assert log["distill_loss"] == pytest.approx(((w * err).sum() / w.sum()).item(), rel=1e-5)
+    with pytest.raises(ValueError, match=r"clip_weights: Taunt_Roar given twice \(the second as "
+                                         r"RL_Avatar_Taunt_Roar_Motion: 2; the first 4\)"):
+        Teachers(DistillConfig(walk_teacher=str(_teacher(tmp_path / "w.pt", 1)),
+                               clip_teachers={str(_teacher(tmp_path / "c.pt", 2)): ("Taunt_Roar",)},
+                               clip_weights={"Taunt_Roar": 4, "RL_Avatar_Taunt_Roar_Motion": 2}), SMOKE.env)
     for bad in (0.0, -1.0, float("nan"), float("inf")):
         with pytest.raises(ValueError, match="clip_weights must be positive and finite"):
             DistillConfig(walk_teacher="w.pt", clip_teachers={"c.pt": ("Taunt_Roar",)}, clip_weights={"Taunt_Roar": bad})
@@ -235,20 +269,22 @@ def test_clip_weights_weigh_the_labels_in_the_loss():
 
 
 def test_clip_weights_weigh_only_the_rows_their_clips_teachers_label(tmp_path):
-    walk, getup, clip, fall = (str(_teacher(tmp_path / f"{n}.pt", seed)) for n, seed in
-                               (("w", 1), ("g", 2), ("c", 3), ("f", 4)))
+    walk, getup, clip, fall, arm = (str(_teacher(tmp_path / f"{n}.pt", seed)) for n, seed in
+                                    (("w", 1), ("g", 2), ("c", 3), ("f", 4), ("a", 5)))
     cfg = DistillConfig(walk_teacher=walk, getup_teacher=getup, clip_teachers={clip: ("Atk_SlashRight", "Taunt_Roar")},
-                        frame_teachers={fall: {"Fall_Left": 0}},
+                        frame_teachers={fall: {"Fall_Left": 0}}, label_teachers={"joystick:joystick_sword_arm": arm},
                         clip_weights={"RL_Avatar_Taunt_Roar_Motion": 4.0, "Fall_Left": 2.0})
     teachers = Teachers(cfg, SMOKE.env)
-    episodes = ["full", "full", "full+joints", "full", "full", "full"]
-    clips = ["Taunt_Roar", "Atk_SlashRight", "Taunt_Roar", "Taunt_Roar", "RL_Avatar_Fall_Left_Motion", "Fall_Left"]
-    down = np.array([False, False, False, True, True, False])
-    route = teachers.route(down, episodes, clips, np.array([5, 5, 5, 5, 5, 5]), np.zeros(6, bool))
-    assert route.tolist() == [2, 2, 0, 1, 3, 3]
-    # Roar's clip teacher's row, not the walking teacher's row of it (joints masked) nor the get-up
-    # teacher's (down); Fall_Left's frame teacher's rows, down or not, under either name
-    assert teachers.weights(route, clips).tolist() == [4.0, 1.0, 1.0, 1.0, 2.0, 2.0]
+    episodes = ["full", "full", "full+joints", "full", "full", "full", "joystick:joystick_sword_arm"]
+    clips = ["Taunt_Roar", "Atk_SlashRight", "Taunt_Roar", "Taunt_Roar", "RL_Avatar_Fall_Left_Motion", "Fall_Left",
+             "Taunt_Roar"]
+    down = np.array([False, False, False, True, True, False, False])
+    route = teachers.route(down, episodes, clips, np.full(7, 5), np.zeros(7, bool))
+    assert route.tolist() == [3, 3, 0, 1, 4, 4, 2]
+    # Roar's clip teacher's row, not the walking teacher's row of it (joints masked), the get-up
+    # teacher's (down) nor the label teacher's (an episode of its own); Fall_Left's frame teacher's
+    # rows, down or not, under either name
+    assert teachers.weights(route, clips).tolist() == [4.0, 1.0, 1.0, 1.0, 2.0, 2.0, 1.0]
     assert Teachers(dataclasses.replace(cfg, clip_weights=None), SMOKE.env).weights(route, clips) is None
     with pytest.raises(ValueError, match=r"clip_weights: no clip, frame or trajectory teacher labels Fall_Right "
                                          r"\(they label Atk_SlashRight, Fall_Left, Taunt_Roar\)"):
@@ -329,7 +365,7 @@ def test_a_trajectory_teacher_labels_its_clips_full_episodes_down_or_not_by_fram
     with pytest.raises(ValueError, match="clip frame"):
         teachers.route(down, episodes, clips)
     with pytest.raises(ValueError, match=r"trajectory_teachers\[.*fall.npz'\]: no clip Fall_Backward in the env's library \(1 clips"):
-        Teachers(cfg, SMOKE.env).check_clips(load_library(SMOKE.env.clips))  # Idle_Ready alone
+        Teachers(cfg, SMOKE.env).check_clips(*_drawn(SMOKE.env.clips))  # Idle_Ready alone
     twice = DistillConfig(walk_teacher=walk, trajectory_teachers=(str(path), str(path)))
     with pytest.raises(ValueError, match="two files for one clip"):
         Teachers(twice, falls)
@@ -376,27 +412,27 @@ def test_a_frame_teacher_labels_its_clips_full_episodes_from_its_first_frame_dow
     assert Teachers(both, falls).route(down, episodes, clips, frames, pool).tolist() == [3, 2, 3, 0, 1, 1]
     with pytest.raises(ValueError, match="clip frame"):
         teachers.route(down, episodes, clips)
-    teachers.check_clips(load_library(falls.clips))
+    teachers.check_clips(*_drawn(falls.clips))
     with pytest.raises(ValueError, match=r"frame_teachers\[.*r.pt'\]: no clip Fall_Backward in the env's library"):
-        Teachers(cfg, SMOKE.env).check_clips(load_library(SMOKE.env.clips))
+        Teachers(cfg, SMOKE.env).check_clips(*_drawn(SMOKE.env.clips))
     typo = DistillConfig(walk_teacher=walk, frame_teachers={rise: {"Fall_Backwards": 0}})
     with pytest.raises(ValueError, match="no clip Fall_Backwards .*did you mean Fall_Backward"):  # all 87 drawn (env.clips null)
-        Teachers(typo, falls).check_clips(load_library(None))
+        Teachers(typo, falls).check_clips(*_drawn(None))
     lengths = {c.name: c.n_frames for c in load_library(falls.clips).clips}
     end = lengths["RL_Avatar_Fall_Backward_Motion"]
     late = DistillConfig(walk_teacher=walk, frame_teachers={rise: {"Fall_Backward": end}})
     with pytest.raises(ValueError, match=f"Fall_Backward from frame {end} \\(of {end}\\): past the clip's end"):
-        Teachers(late, falls).check_clips(load_library(falls.clips))
-    Teachers(dataclasses.replace(late, frame_teachers={rise: {"Fall_Backward": end - 1}}), falls).check_clips(
-        load_library(falls.clips))
+        Teachers(late, falls).check_clips(*_drawn(falls.clips))
+    just_in = dataclasses.replace(late, frame_teachers={rise: {"Fall_Backward": end - 1}})
+    Teachers(just_in, falls).check_clips(*_drawn(falls.clips))
     long_late = DistillConfig(walk_teacher=walk, frame_teachers={rise: {"RL_Avatar_Fall_Backward_Motion": end}})
     with pytest.raises(ValueError, match="past the clip's end"):  # the data set's long name, the same clip
-        Teachers(long_late, falls).check_clips(load_library(falls.clips))
+        Teachers(long_late, falls).check_clips(*_drawn(falls.clips))
     strays = DistillConfig(walk_teacher=walk, clip_teachers={rise: ("Taunt_Roar",)})
     with pytest.raises(ValueError, match=r"clip_teachers\[.*\]: no clip Taunt_Roar in the env's library"):
-        Teachers(strays, falls).check_clips(load_library(falls.clips))
+        Teachers(strays, falls).check_clips(*_drawn(falls.clips))
     lib = load_library(falls.clips)
-    with pytest.raises(ValueError, match=r"frame_teachers\[.*\]: env.clip_weight_scale sets Fall_Backward to 0"):
+    with pytest.raises(ValueError, match=r"frame_teachers\[.*\]: the env draws Fall_Backward at weight 0 \(env.clip_weight_scale"):
         teachers.check_clips(lib, scaled_weights(lib, {"RL_Avatar_Fall_Backward_Motion": 0}))
     teachers.check_clips(lib, scaled_weights(lib, {"Fall_Left": 0}))  # a clip no teacher of it labels
     other = str(_teacher(tmp_path / "o.pt", 5))
@@ -446,7 +482,8 @@ def test_a_distilling_run_gives_a_trajectory_teacher_its_clips_frames_through_th
 def test_a_distilling_run_routes_by_clip_through_the_env(tmp_path):
     cfg = _distill_cfg(tmp_path, iterations=1)
     clip = str(_teacher(tmp_path / "clip.pt", seed=4))
-    cfg = dataclasses.replace(cfg, distill=dataclasses.replace(cfg.distill, clip_teachers={clip: tuple(cfg.env.clips)}))
+    cfg = dataclasses.replace(cfg, distill=dataclasses.replace(cfg.distill, clip_teachers={clip: tuple(cfg.env.clips)},
+                                                               clip_weights={cfg.env.clips[0]: 3.0}))
     trainer = DistillTrainer(cfg, tmp_path / "run")
     seen = _record_routes(trainer, lambda clips, frames: clips)
     trainer.collect()
@@ -455,13 +492,16 @@ def test_a_distilling_run_routes_by_clip_through_the_env(tmp_path):
     # the smoke run's episodes are all whole directives of its one clip, none fallen: the clip teacher's
     assert all((routes == 2).all() for _, routes in seen)
     assert trainer.buffer.size == cfg.ppo.steps_per_env * cfg.env.n_envs
+    assert (trainer.buffer.weight[:trainer.buffer.size] == 3.0).all()  # the clip teacher's rows, weighted
     trainer.env.close()
-    stray = dataclasses.replace(cfg, distill=dataclasses.replace(cfg.distill, clip_teachers={clip: ("Taunt_Roar",)}))
+    stray = dataclasses.replace(cfg, distill=dataclasses.replace(cfg.distill, clip_teachers={clip: ("Taunt_Roar",)},
+                                                                 clip_weights=None))
     with pytest.raises(ValueError, match="no clip Taunt_Roar in the env's library"):
         DistillTrainer(stray, tmp_path / "stray")
     unsampled = dataclasses.replace(cfg, env=dataclasses.replace(FALLS_ENV, n_envs=8, clip_weight_scale={"Fall_Left": 0}),
-                                    distill=dataclasses.replace(cfg.distill, clip_teachers={clip: ("Fall_Left",)}))
-    with pytest.raises(ValueError, match="sets Fall_Left to 0: the env never draws it"):
+                                    distill=dataclasses.replace(cfg.distill, clip_teachers={clip: ("Fall_Left",)},
+                                                                clip_weights=None))
+    with pytest.raises(ValueError, match="draws Fall_Left at weight 0"):
         DistillTrainer(unsampled, tmp_path / "unsampled")
 
 

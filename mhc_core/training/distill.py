@@ -66,8 +66,8 @@ class DistillConfig:
     rise_height: float | None = None
     rise_weight: float = 1.0  # the loss weight of those labels (they are ~1% of the samples)
     # clip -> the loss weight of the labels a clip, frame or trajectory teacher gives on that clip
-    # (4-10% of the rows together, where the student's action means stay 0.06-0.13 from its teachers'
-    # per action: bench/student_gap.py); None: all labels weigh 1 (rise_weight aside)
+    # (where the student stays furthest from its teachers: bench/student_gap.py), relative to the
+    # other rows (the loss is a weighted mean) and fixed when a row is labelled; None: all weigh 1
     clip_weights: dict[str, float] | None = None
     # A mask preset (directives/masks.py) the get-up teacher sees the directives of the states down
     # through, narrowed from each row's own mask, where the directive stands (teacher_view); None: as
@@ -215,19 +215,25 @@ class Teachers:
                        "frame_teachers": dict(zip(cfg.frame_teachers or {}, self.by_frames)),
                        "trajectory_teachers": {path: {short_name(t.clip): 0}
                                                for path, t in zip(cfg.trajectory_teachers or (), self.trajectories)}}
-        self.clip_weights = {short_name(c): float(w) for c, w in (cfg.clip_weights or {}).items()}
+        self.clip_weights = {}
+        for clip, w in (cfg.clip_weights or {}).items():
+            name = short_name(clip)
+            if name in self.clip_weights:
+                raise ValueError(f"distill.clip_weights: {name} given twice (the second as {clip}: {w}; "
+                                 f"the first {self.clip_weights[name]:g})")
+            self.clip_weights[name] = float(w)
         taught = {c for teachers in self._named.values() for firsts in teachers.values() for c in firsts}
         untaught = sorted(set(self.clip_weights) - taught)
         if untaught:
             raise ValueError(f"distill.clip_weights: no clip, frame or trajectory teacher labels {', '.join(untaught)} "
                              f"(they label {', '.join(sorted(taught))}): the weight would weigh nothing")
 
-    def check_clips(self, lib: MotionLibrary, weights: np.ndarray | None = None) -> None:
+    def check_clips(self, lib: MotionLibrary, weights: np.ndarray) -> None:
         """Refuses a teacher named for a clip that `lib` (the run's env's: env.clips, or all 87)
         does not hold, or never draws (`weights`: the env's clip sampling weights, scaled_weights'),
         or a first frame at or past its clip's end: any of them would label nothing."""
         lengths = {short_name(name): clip.n_frames for name, clip in zip(lib.names, lib.clips)}
-        never = {short_name(name) for name, w in zip(lib.names, weights if weights is not None else lib.weights) if w <= 0}
+        never = {short_name(name) for name, w in zip(lib.names, weights) if w <= 0}
         for field, teachers in self._named.items():
             for path, firsts in teachers.items():
                 missing = sorted(c for c in firsts if c not in lengths)
@@ -239,14 +245,15 @@ class Teachers:
                                      f"nothing there{hint}")
                 unsampled = sorted(c for c in firsts if c in never)
                 if unsampled:
-                    raise ValueError(f"distill.{field}[{path!r}]: env.clip_weight_scale sets {', '.join(unsampled)} "
-                                     "to 0: the env never draws it, so the teacher would label nothing there")
+                    raise ValueError(f"distill.{field}[{path!r}]: the env draws {', '.join(unsampled)} at weight 0 "
+                                     "(env.clip_weight_scale sets it to 0): it never draws it, so the teacher "
+                                     "would label nothing there")
                 past = sorted(f"{c} from frame {f} (of {lengths[c]})" for c, f in firsts.items() if f >= lengths[c])
                 if past:
                     raise ValueError(f"distill.{field}[{path!r}]: {', '.join(past)}: past the clip's end, "
                                      "it would label nothing there")
 
-    def weights(self, route: np.ndarray, clips: list[str] | None) -> np.ndarray | None:
+    def weights(self, route: np.ndarray, clips: list[str]) -> np.ndarray | None:
         """(N,) float32: each row's loss weight, distill.clip_weights' for the rows a clip, frame or
         trajectory teacher labels (route >= first_clip_route) on a weighted clip, 1 elsewhere; None
         without clip_weights."""
@@ -405,15 +412,16 @@ def teacher_view(obs: torch.Tensor, route: np.ndarray, env: MHCEnv, rise_height:
 def distill_update(model: ActorCritic, opt: torch.optim.Optimizer, buffer: LabelBuffer, cfg: DistillConfig,
                    generator: torch.Generator) -> dict[str, float]:
     """`cfg.updates` minibatch steps of the actor's mean toward the teachers' (squared error summed
-    over actions; a raised label weighs cfg.rise_weight times its clip weight, LabelBuffer.weight).
-    The normaliser stays the student's own: the teachers normalise for themselves. Logs the loss, and
-    apart the loss over the labels of states down (how far the get-up is learnt), over the raised
-    labels and over the labels a clip weight other than 1 weighs."""
+    over actions, a weighted mean over the minibatch: each label weighs its clip weight, fixed when it
+    was labelled (LabelBuffer.weight), and a raised one cfg.rise_weight times that). The normaliser
+    stays the student's own: the teachers normalise for themselves. Logs that loss, and apart the
+    plain mean error over the labels of states down (how far the get-up is learnt), over the raised
+    labels and over the labels weighing a clip weight other than 1 (`distill_loss_weighted`)."""
     total, sums = 0.0, {"down": [0.0, 0], "raised": [0.0, 0], "weighted": [0.0, 0]}
     for _ in range(cfg.updates):
         obs, target, down, raised, weight = buffer.sample(cfg.minibatch, generator)
         err = (model.act_mean(obs) - target).pow(2).sum(-1)
-        if cfg.rise_weight == 1.0 and not cfg.clip_weights:
+        if cfg.rise_weight == 1.0 and bool((weight == 1.0).all()):  # the rows', not the config's: a resumed buffer keeps its weights
             loss = err.mean()
         else:
             w = (1.0 + (cfg.rise_weight - 1.0) * raised.float()) * weight
