@@ -31,7 +31,8 @@ def test_shipped_checkpoint_stands_for_10s_under_idle():
 
 def test_shipped_checkpoint_walks_forward_under_a_joystick():
     """Issue 4's Stage-1 test: the root advances > 2.5 m in 5 s at a 0.6 m/s command (the shipped
-    checkpoint of session 31 covers 2.61 m of the 3.0 m; `mhc eval stage1` has the full picture)."""
+    checkpoint of session 32 covers 2.70 m of the 3.0 m on the AVX2 EPYC; `mhc eval stage1` has the full
+    picture)."""
     from mhc_core.evaluation.stage1 import walk_forward
 
     r = walk_forward(speed=0.6, seconds=5.0)
