@@ -220,12 +220,14 @@ def test_rise_weight_weighs_the_raised_labels_in_the_loss():
 
 
 def test_clip_weights_weigh_the_labels_in_the_loss(tmp_path):
-    def log_after_one_step(clip_weights):
+    def log_after_one_step(rows_weighted, clip_weights):
+        """One update over 64 rows (8 of them labelled under a clip weight of 10 where `rows_weighted`)
+        with `clip_weights` in the config: its log, and the per-row errors and weights of the rows it drew."""
         torch.manual_seed(0)
         model = ActorCritic(SMOKE.env.obs_size, 1, SMOKE.network)
         buf = LabelBuffer(64, SMOKE.env.obs_size, 1)
         heavy = torch.arange(64) < 8
-        weight = torch.where(heavy, 10.0, 1.0) if clip_weights else None
+        weight = torch.where(heavy, 10.0, 1.0) if rows_weighted else None
         buf.add(torch.randn(64, SMOKE.env.obs_size), torch.where(heavy, 5.0, 0.0)[:, None],
                 torch.zeros(64, dtype=torch.bool), None, weight)
         cfg = DistillConfig(walk_teacher="w.pt", clip_teachers={"c.pt": ("Taunt_Roar",)}, clip_weights=clip_weights,
@@ -236,7 +238,8 @@ def test_clip_weights_weigh_the_labels_in_the_loss(tmp_path):
         with torch.no_grad():
             err = (model.act_mean(obs) - target).pow(2).sum(-1)
         return log, err, w
-    (plain, err, ones), (weighted, same_err, w) = log_after_one_step(None), log_after_one_step({"Taunt_Roar": 10.0})
+    (plain, err, ones), (weighted, same_err, w) = (log_after_one_step(False, None),
+                                                   log_after_one_step(True, {"Taunt_Roar": 10.0}))
     assert torch.equal(err, same_err) and (ones == 1).all() and set(w.tolist()) == {1.0, 10.0}
     # the weighted mean of the same per-row errors: the weighted rows count ten times
     assert plain["distill_loss"] == pytest.approx(err.mean().item(), rel=1e-5)
@@ -244,18 +247,9 @@ def test_clip_weights_weigh_the_labels_in_the_loss(tmp_path):
     assert plain["distill_loss_weighted"] == ""
     assert weighted["distill_loss_weighted"] == pytest.approx(err[w == 10].mean().item(), rel=1e-5)
     # rows labelled under clip weights keep them when a resumed run's config drops the weights
-    resumed = DistillConfig(walk_teacher="w.pt", minibatch=64, buffer=64, updates=1)
-    buf = LabelBuffer(64, SMOKE.env.obs_size, 1)
-    buf.add(torch.randn(64, SMOKE.env.obs_size), torch.zeros(64, 1), torch.zeros(64, dtype=torch.bool), None,
-            torch.where(torch.arange(64) < 8, 10.0, 1.0))
-    torch.manual_seed(0)
-    model = ActorCritic(SMOKE.env.obs_size, 1, SMOKE.network)
-    log = distill_update(model, torch.optim.SGD(model.actor.parameters(), lr=0.0), buf, resumed,
-                         torch.Generator().manual_seed(0))
-    obs, target, _, _, w = buf.sample(64, torch.Generator().manual_seed(0))
-    with torch.no_grad():
-        err = (model.act_mean(obs) - target).pow(2).sum(-1)
-    assert log["distill_loss"] == pytest.approx(((w * err).sum() / w.sum()).item(), rel=1e-5)
+    resumed, resumed_err, resumed_w = log_after_one_step(True, None)
+    assert torch.equal(resumed_w, w)
+    assert resumed["distill_loss"] == pytest.approx(((w * resumed_err).sum() / w.sum()).item(), rel=1e-5)
     with pytest.raises(ValueError, match=r"clip_weights: Taunt_Roar given twice \(the second as "
                                          r"RL_Avatar_Taunt_Roar_Motion: 2; the first 4\)"):
         Teachers(DistillConfig(walk_teacher=str(_teacher(tmp_path / "w.pt", 1)),
