@@ -15,7 +15,7 @@ from mhc_core.training.checkpoint import CheckpointError, load_policy, save_poli
 from mhc_core.training.config import TrainConfig
 from mhc_core.directives.layout import LAYOUT
 from mhc_core.sim.observations import PROPRIO_SIZE, directive_root_heights
-from mhc_core.training.distill import DistillConfig, LabelBuffer, Teachers, distill_update, teacher_view
+from mhc_core.training.distill import DistillConfig, LabelBuffer, Teachers, distill_update, full_view, teacher_view
 from mhc_core.training.networks import ActorCritic
 from mhc_core.training.runner import DistillTrainer, trainer_for
 
@@ -443,8 +443,8 @@ def _record_routes(trainer, keep) -> list:
     """(keep(clips, frames), routes) of every Teachers.route call the trainer makes from now on."""
     seen, route = [], trainer.teachers.route
 
-    def spy(down, labels, clips=None, frames=None, pool_start=None):
-        seen.append((keep(clips, frames), route(down, labels, clips, frames, pool_start)))
+    def spy(down, labels, clips=None, frames=None, pool_start=None, viewable=None):
+        seen.append((keep(clips, frames), route(down, labels, clips, frames, pool_start, viewable)))
         return seen[-1][1]
 
     trainer.teachers.route = spy
@@ -497,6 +497,79 @@ def test_a_distilling_run_routes_by_clip_through_the_env(tmp_path):
                                                                 clip_weights=None))
     with pytest.raises(ValueError, match="draws Fall_Left at weight 0"):
         DistillTrainer(unsampled, tmp_path / "unsampled")
+
+
+# Two envs alike but for their episodes' masks (the root preset, the full one): the same seed draws
+# the same episodes and starts, so at a reset the full one shows what the other's full view should.
+VIEW_ENV = dataclasses.replace(SMOKE.env, n_envs=6, nthread=1, clips=("Atk_SlashRight", "Idle_Ready"),
+                               actions=dataclasses.replace(SMOKE.env.actions, velocity_target=True),
+                               episode=dataclasses.replace(SMOKE.env.episode, mask_presets=("root",)))
+VIEW_FULL = dataclasses.replace(VIEW_ENV, episode=dataclasses.replace(VIEW_ENV.episode, mask_presets=("full",)))
+
+
+def test_full_view_routes_a_masked_clip_episode_to_its_clip_teacher_seen_whole(tmp_path):
+    """distill.full_view: a clip teacher labels its clips' rows under any mask, seeing them through
+    the env's full view, and its labels are the student's actions for the PD targets it gives there
+    (where the student's mapping reaches them)."""
+    from mhc_core.sim.env import MHCEnv
+
+    walk, clip = _teacher(tmp_path / "w.pt", 1, VIEW_ENV), _teacher(tmp_path / "c.pt", 2, VIEW_ENV)
+    cfg = DistillConfig(walk_teacher=str(walk), clip_teachers={str(clip): ("Atk_SlashRight", "Idle_Ready")},
+                        full_view=True)
+    teachers = Teachers(cfg, VIEW_ENV)
+    env, twin = MHCEnv(VIEW_ENV, full_view=True), MHCEnv(VIEW_FULL)
+    try:
+        obs, whole = torch.from_numpy(env.reset()), torch.from_numpy(twin.reset())
+        clips = env.clip_segments(np.arange(env.n))[0]
+        down = np.array([False, False, False, False, False, True])
+        assert env.labels == ["root"] * 6 and env.has_full.all()
+        assert teachers.route(down, env.labels, clips).tolist() == [0] * 6  # not "full": the walking teacher's
+        route = teachers.route(down, env.labels, clips, viewable=env.has_full)
+        assert route.tolist() == [2, 2, 2, 2, 2, 0]  # down: still the walking teacher's
+        seen, masks, rows = full_view(obs, None, route, teachers, env)
+        assert rows.tolist() == [True] * 5 + [False]
+        assert torch.equal(seen[:5], whole[:5]) and torch.equal(seen[5], obs[5])
+        np.testing.assert_array_equal(masks[:5], twin.mask[:5])
+        np.testing.assert_array_equal(masks[5], env.mask[5])
+        labels = teachers.label(seen, route, env, masks, full_rows=rows).numpy()
+        with torch.no_grad():
+            a = load_policy(clip)[0].act_mean(whole[:5]).clamp(-1, 1).numpy()
+        ref, vel = twin.action_inputs(velocity=True)
+        want = twin.action_map.targets(a, ref[:5], twin.mask[:5], vel[:5])
+        own_ref, own_vel = env.action_inputs(velocity=True)
+        got = env.action_map.targets(labels[:5], own_ref[:5], env.mask[:5], own_vel[:5])
+        inside = np.abs(labels[:5]) < 1 - 1e-6
+        assert inside.mean() > 0.5
+        np.testing.assert_allclose(got[inside], want[inside], atol=1e-4)
+        # read as if the teacher had seen the student's own directive rows, the targets are others
+        blind = teachers.label(seen, route, env, masks).numpy()
+        assert np.abs(blind[:5] - labels[:5]).max() > 1e-2
+    finally:
+        env.close(), twin.close()
+    with pytest.raises(ValueError, match="full_view needs distill.clip_teachers"):
+        DistillConfig(walk_teacher="w.pt", full_view=True)
+
+
+def test_a_distilling_run_with_full_view_labels_masked_clip_episodes_by_the_clip_teacher(tmp_path):
+    cfg = _distill_cfg(tmp_path, iterations=1)
+    env_cfg = dataclasses.replace(VIEW_ENV, n_envs=8)
+    walk, clip = _teacher(tmp_path / "w.pt", 1, env_cfg), str(_teacher(tmp_path / "clip.pt", 4, env_cfg))
+    cfg = dataclasses.replace(cfg, env=env_cfg, distill=dataclasses.replace(
+        cfg.distill, walk_teacher=str(walk), clip_teachers={clip: env_cfg.clips}, full_view=True))
+    trainer = DistillTrainer(cfg, tmp_path / "run")
+    assert trainer.env.full_view
+    seen = _record_routes(trainer, lambda clips, frames: clips)
+    row = trainer.collect()
+    routes = np.concatenate([r for _, r in seen])
+    assert (routes == 2).mean() > 0.9  # root-masked clip episodes, labelled by the clip teacher
+    assert row["full_view_frac"] == pytest.approx((routes == 2).mean())
+    trainer.env.close()
+    blind = dataclasses.replace(cfg, distill=dataclasses.replace(cfg.distill, full_view=False))
+    trainer = DistillTrainer(blind, tmp_path / "blind")
+    seen = _record_routes(trainer, lambda clips, frames: clips)
+    assert trainer.collect()["full_view_frac"] == 0
+    assert all((r == 0).all() for _, r in seen)  # without it, none of them "full": the walking teacher's
+    trainer.env.close()
 
 
 def test_a_teacher_from_another_world_is_a_clear_error(tmp_path):

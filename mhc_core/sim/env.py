@@ -115,7 +115,11 @@ class StepOutput:
 
 
 class MHCEnv:
-    def __init__(self, cfg: EnvConfig = EnvConfig(), library: MotionLibrary | None = None):
+    def __init__(self, cfg: EnvConfig = EnvConfig(), library: MotionLibrary | None = None, full_view: bool = False):
+        """With `full_view`, each drawn clip episode's directive is also kept as its clip gives it,
+        before the episode's mask (observe_full, full_action_inputs): what a privileged teacher sees
+        (MaskedMimic's: distill.full_view). Not a config field: it changes no observation, action or
+        reward of the env, only what a trainer can ask of it."""
         self.cfg = cfg
         self.n = cfg.n_envs
         self.model = build_model(cfg.physics)
@@ -138,6 +142,14 @@ class MHCEnv:
         self._placement = np.zeros((self.n, 4), np.float32)
         self._written = np.zeros(self.n, np.int64)
         self._lookahead = max(cfg.window) + 2
+        # full_view: humanoid i's unmasked rows (its bank entry's own mask, full_mask[i]) placed beside
+        # values as _full_written[i] says, where has_full[i] (a drawn clip episode; not a joystick's,
+        # nor a directive set from outside, whose unmasked values the env never had)
+        self.full_view = full_view
+        self.full_values = np.zeros_like(self.values) if full_view else None
+        self.full_mask = np.zeros((self.n, LAYOUT.size), bool)
+        self.has_full = np.zeros(self.n, bool)
+        self._full_written = np.zeros(self.n, np.int64)
         self.mask = np.zeros((self.n, LAYOUT.size), bool)
         self.length = np.full(self.n, self.max_len)
         self.t = np.zeros(self.n, np.int64)
@@ -183,6 +195,8 @@ class MHCEnv:
         st.update(physics=self.physics.state.copy(), sensors=self.physics._sensors.copy(), labels=list(self.labels),
                   segments=list(self.segments),
                   blowups=self.blowups, rng=self.rng.bit_generator.state, bank_seeds=list(self.bank.seeds))
+        if self.full_view:
+            st.update(full_values=self.full_values.copy(), full_mask=self.full_mask.copy(), has_full=self.has_full.copy())
         return st
 
     def set_state(self, st: dict) -> None:
@@ -190,6 +204,12 @@ class MHCEnv:
             if k in st:
                 getattr(self, k)[...] = st[k]
         self._slot[:] = -1  # the saved values are whole
+        if self.full_view:
+            if "full_values" not in st:
+                raise ValueError("MHCEnv.set_state: a full_view env needs a state saved with the full view "
+                                 "(get_state of an env made with full_view=True)")
+            self.full_values[...], self.full_mask[...], self.has_full[...] = (st["full_values"], st["full_mask"],
+                                                                               st["has_full"])
         self.physics.state[...] = st["physics"]
         self.physics._sensors[...] = st["sensors"]
         self.labels, self.blowups = list(st["labels"]), int(st["blowups"])
@@ -217,6 +237,7 @@ class MHCEnv:
         """Humanoid i's first L directive rows are in place: hold the last, start at step 0."""
         self.values[i, L:] = self.values[i, L - 1]  # hold the last step: the window looks past the end
         self._slot[i] = -1
+        self.has_full[i] = False
         self._directive_set(i, L, mask, label)
 
     def _directive_set(self, i: int, L: int, mask: np.ndarray, label: str) -> None:
@@ -242,6 +263,8 @@ class MHCEnv:
             if start.values is None:
                 self._slot[i], self._placement[i], self._written[i] = start.slot, start.placement, 0
                 self._directive_set(i, steps, start.mask, start.label)
+                if self.full_view:
+                    self.full_mask[i], self.has_full[i], self._full_written[i] = self.bank.items[start.slot].mask, True, 0
             else:
                 self._directive_written(i, steps, start.mask, start.label)
             qpos[k], qvel[k] = start.qpos0, start.qvel0
@@ -273,6 +296,9 @@ class MHCEnv:
     def _place_rows(self, upto: np.ndarray) -> None:
         """Place every lazily drawn episode's rows up to (not including) upto[i]."""
         place_rows(self.values, self.bank.table, self._slot, self._placement, self.mask, self._written, upto)
+        if self.full_view:
+            place_rows(self.full_values, self.bank.table, np.where(self.has_full, self._slot, -1), self._placement,
+                       self.full_mask, self._full_written, upto)
 
     def _release_slot(self, slot: int) -> None:
         """The bank is about to renew entry `slot`: the episodes showing it get all their rows now."""
@@ -324,38 +350,69 @@ class MHCEnv:
     def observe(self) -> np.ndarray:
         return self._observe(self.state, np.arange(self.n))
 
-    def _observe(self, s: BodyState, ids: np.ndarray) -> np.ndarray:
-        """Observations of humanoids `ids`, whose rows `s` holds, written into one float32 array."""
+    def observe_full(self) -> np.ndarray:
+        """(N, obs_size): what each humanoid would observe were its directive unmasked (its clip's
+        own mask: full_mask), where has_full; elsewhere its own observation. Needs full_view."""
+        values, mask = self._full_view()
+        own = self.observe()
+        full = self._observe(self.state, np.arange(self.n), values, mask)
+        return np.where(self.has_full[:, None], full, own)
+
+    def _full_view(self) -> tuple[np.ndarray, np.ndarray]:
+        if not self.full_view:
+            raise ValueError("MHCEnv: the full view needs an env made with full_view=True")
+        return self.full_values, np.where(self.has_full[:, None], self.full_mask, self.mask)
+
+    def _observe(self, s: BodyState, ids: np.ndarray, values: np.ndarray | None = None,
+                 mask: np.ndarray | None = None) -> np.ndarray:
+        """Observations of humanoids `ids`, whose rows `s` holds, written into one float32 array;
+        of directive rows `values` under masks `mask` (N, ...: all humanoids') where given, else the
+        env's own."""
+        values = self.values if values is None else values
+        mask = self.mask if mask is None else mask
         n = len(ids)
         obs = np.empty((n, self.cfg.obs_size), np.float32)
         proprioception(s, obs[:, :PROPRIO_SIZE])
-        directive_window(self.values, ids, self.t, self._window, self.mask, s, obs, PROPRIO_SIZE)
-        kernels.mask_view_into(obs, self.cfg.obs_size - OBS_STEP, self.mask, ids, OBS_INDEX)
+        directive_window(values, ids, self.t, self._window, mask, s, obs, PROPRIO_SIZE)
+        kernels.mask_view_into(obs, self.cfg.obs_size - OBS_STEP, mask, ids, OBS_INDEX)
         return obs
 
-    def reference(self, offset: int = 0) -> np.ndarray:
+    def reference(self, offset: int = 0, values: np.ndarray | None = None) -> np.ndarray:
         """Directive rows at each humanoid's t + offset, (N, D) world frame (of a drawn episode,
-        rows up to t + max(window) + 1 are in place)."""
-        return self.values[np.arange(self.n), self.t + offset]
+        rows up to t + max(window) + 1 are in place), of `values` (N, T, D) where given."""
+        return (self.values if values is None else values)[np.arange(self.n), self.t + offset]
 
-    def action_inputs(self, velocity: bool) -> tuple[np.ndarray, np.ndarray | None]:
+    def action_inputs(self, velocity: bool, values: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray | None]:
         """What an action mapping reads besides the actions and the mask at the coming step: the
-        directive rows it steps toward, and (`velocity`) their hinge velocities, else None."""
-        dof_vel = (directive_dof_velocity(self.reference(0), self.reference(2), self.cfg.physics.control_dt)
-                   if velocity else None)
-        return self.reference(1), dof_vel
+        directive rows it steps toward, and (`velocity`) their hinge velocities, else None; of
+        directive rows `values` where given."""
+        dof_vel = (directive_dof_velocity(self.reference(0, values), self.reference(2, values),
+                                          self.cfg.physics.control_dt) if velocity else None)
+        return self.reference(1, values), dof_vel
+
+    def full_action_inputs(self, velocity: bool) -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
+        """action_inputs of the full view (observe_full's), and its masks: (ref_next, dof_vel,
+        mask), each humanoid's own where it has no full view."""
+        values, mask = self._full_view()
+        ref_next, dof_vel = self.action_inputs(velocity, values)
+        own_ref, own_vel = self.action_inputs(velocity)
+        ref_next = np.where(self.has_full[:, None], ref_next, own_ref)
+        if velocity:
+            dof_vel = np.where(self.has_full[:, None], dof_vel, own_vel)
+        return ref_next, dof_vel, mask
 
     def is_fallen(self, s: BodyState) -> np.ndarray:
         return fallen_poses(s.body_pos)
 
-    def down_for_actions(self, ref_next: np.ndarray) -> np.ndarray:
+    def down_for_actions(self, ref_next: np.ndarray, mask: np.ndarray | None = None) -> np.ndarray:
         """(N,) the humanoids down now, their pelvis more than actions.rise_gap below the pelvis
-        height of their directive rows ref_next (N, D) where set: those the action mapping reads
-        under absolute_when_down (where their directive is up: actions.rising_rows)."""
+        height of their directive rows ref_next (N, D) where set (by `mask`, else the env's): those
+        the action mapping reads under absolute_when_down (where their directive is up:
+        actions.rising_rows)."""
         down = self.is_fallen(self.state)
         if self.cfg.actions.rise_gap is None:
             return down
-        gap = directive_pelvis_height(ref_next, self.mask) - self.state.body_pos[:, 0, 2]
+        gap = directive_pelvis_height(ref_next, self.mask if mask is None else mask) - self.state.body_pos[:, 0, 2]
         return down & (gap > self.cfg.actions.rise_gap)
 
     def drifted(self, s: BodyState, ref: np.ndarray) -> np.ndarray:

@@ -65,6 +65,10 @@ class DistillConfig:
     # yet, under a directive whose root height stands (given, >= GOT_UP_PELVIS); None: as given
     rise_height: float | None = None
     rise_weight: float = 1.0  # the loss weight of those labels (they are ~1% of the samples)
+    # The clip teachers see each row's directive as its clip gives it, whatever the student's mask
+    # hides (MHCEnv's full view: MaskedMimic's privileged teacher), and so label their clips' rows
+    # under every mask (a drawn clip episode's, not a joystick's), not only "full" ones
+    full_view: bool = False
     # clip -> the loss weight of the labels a clip, frame or trajectory teacher gives on that clip
     # (where the student stays furthest from its teachers: bench/student_gap.py), relative to the
     # other rows (the loss is a weighted mean) and fixed when a row is labelled; None: all weigh 1
@@ -103,6 +107,8 @@ class DistillConfig:
         bad = {c: w for c, w in (self.clip_weights or {}).items() if not 0 < w < float("inf")}
         if bad:
             raise ValueError(f"distill.clip_weights must be positive and finite, got {bad}")
+        if self.full_view and not self.clip_teachers:
+            raise ValueError("distill.full_view needs distill.clip_teachers (the teachers that see the full view)")
         if self.clip_weights and not (self.clip_teachers or self.frame_teachers or self.trajectory_teachers):
             raise ValueError("distill.clip_weights needs a clip, frame or trajectory teacher (whose labels they weigh)")
         if not 0 < self.minibatch <= self.buffer:
@@ -273,14 +279,16 @@ class Teachers:
         return bool(self.trajectories) or bool(self.by_frames)
 
     def route(self, down: np.ndarray, labels: list[str], clips: list[str] | None = None,
-              frames: np.ndarray | None = None, pool_start: np.ndarray | None = None) -> np.ndarray:
+              frames: np.ndarray | None = None, pool_start: np.ndarray | None = None,
+              viewable: np.ndarray | None = None) -> np.ndarray:
         """(N,) int: which teacher labels each row. 0 the walking teacher, 1 the get-up teacher
         (where `down`, when there is one), 2 + k the k-th label teacher (its episodes, not down),
         then the clip teachers (rows of "full" episodes on their clips, not down), then the frame
         teachers (rows of "full" episodes on their clips from their first frames on), then the
         trajectory teachers (rows of "full" episodes on their clip at a frame they cover); these
         two down or not, but not `pool_start`: humanoids that began from the fallen pool and are
-        not up yet, whose state the clip's clock says nothing of."""
+        not up yet, whose state the clip's clock says nothing of. `viewable` (N,: MHCEnv.has_full,
+        under distill.full_view): rows the clip teachers label whatever their mask, seen in full."""
         out = np.zeros(len(down), np.int64)
         for k, (prefix, _) in enumerate(self.by_label):
             hit = np.fromiter((lab.startswith(prefix) for lab in labels), bool, len(labels))
@@ -288,8 +296,9 @@ class Teachers:
         full = np.fromiter((lab == "full" for lab in labels), bool, len(labels))
         if self.needs_clips and clips is None:
             raise ValueError("Teachers.route: a clip, frame or trajectory teacher needs each row's clip (MHCEnv.clip_segments)")
+        seen_whole = full if viewable is None else full | viewable
         for k, teacher_clips in enumerate(self.by_clips):
-            hit = full & np.fromiter((short_name(c) in teacher_clips for c in clips), bool, len(clips))
+            hit = seen_whole & np.fromiter((short_name(c) in teacher_clips for c in clips), bool, len(clips))
             out[hit & ~down & (out == 0)] = 2 + len(self.by_label) + k
         if self.getup is not None:
             out[down] = 1
@@ -309,13 +318,17 @@ class Teachers:
 
     @torch.inference_mode()
     def label(self, obs: torch.Tensor, route: np.ndarray, env: MHCEnv | None = None,
-              masks: np.ndarray | None = None, frames: np.ndarray | None = None) -> torch.Tensor:
+              masks: np.ndarray | None = None, frames: np.ndarray | None = None,
+              full_rows: np.ndarray | None = None) -> torch.Tensor:
         """Each row's teacher action mean, the teacher `route` (from route()) names, in the student's
         action mapping: `env` (the student's, at the state `obs` observes) is needed where a
         teacher's mapping differs, or where `masks` (N, D: the mask each row's teacher saw the
-        directive through, teacher_view's; None: the student's) differs from the student's."""
+        directive through, teacher_view's; None: the student's) differs from the student's.
+        `full_rows` (N,): the rows whose teacher saw the env's full view (teacher_view's), whose
+        mapping reads that view's directive rows."""
         out = torch.empty(len(obs), self.walk.n_actions)
         inputs = None  # what the mappings read at this state, once for every route translated
+        teacher_inputs = None  # ... and what the teachers' read, where some saw the full view
         for k in np.unique(route):
             rows = route == k
             a = self.by_route[int(k)].act_mean(obs if rows.all() else obs[torch.from_numpy(rows)])
@@ -334,31 +347,50 @@ class Teachers:
                 if inputs is None:
                     ref_next, dof_vel = env.action_inputs(velocity=True)
                     inputs = ref_next, dof_vel, env.down_for_actions(ref_next)
-                a = torch.from_numpy(self._translate(a.numpy(), mapping, env, rows, inputs, seen))
+                    teacher_inputs = inputs if full_rows is None or not full_rows.any() else _full_inputs(env, full_rows, inputs)
+                a = torch.from_numpy(self._translate(a.numpy(), mapping, env, rows, inputs, seen, teacher_inputs))
             out[torch.from_numpy(rows)] = a
         return out
 
     def _translate(self, actions: np.ndarray, mapping: ActionConfig, env: MHCEnv, rows: np.ndarray,
-                   inputs: tuple[np.ndarray, np.ndarray, np.ndarray], seen: np.ndarray | None = None) -> np.ndarray:
+                   inputs: tuple[np.ndarray, np.ndarray, np.ndarray], seen: np.ndarray | None = None,
+                   teacher_inputs: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None) -> np.ndarray:
         """Teacher actions under `mapping`, given with the directive seen through masks `seen` (the
         student's where None) -> the student's actions with the same PD targets; `inputs`: every
-        row's (ref_next, dof_vel, down_for_actions) at this state."""
+        row's (ref_next, dof_vel, down_for_actions) at this state, `teacher_inputs` the same of what
+        the teachers saw (inputs where None)."""
         if mapping not in self._maps:
             self._maps[mapping] = ActionMap(env.model, mapping)
         ref_next, dof_vel, down = (x[rows] for x in inputs)
+        t_ref, t_vel, t_down = (x[rows] for x in (inputs if teacher_inputs is None else teacher_inputs))
         mask = env.mask[rows]
         reads_down = mapping.absolute_when_down or self.student_actions.absolute_when_down
         return translate(actions, self._maps[mapping], env.action_map, ref_next, dof_vel,
-                         mask if seen is None else seen, mask, down if reads_down else None)
+                         mask if seen is None else seen, mask, down if reads_down else None,
+                         teacher_inputs=(t_ref, t_vel, t_down if reads_down else None))
+
+
+def _full_inputs(env: MHCEnv, full_rows: np.ndarray, inputs: tuple[np.ndarray, np.ndarray, np.ndarray]
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """`inputs` (every row's ref_next, dof_vel, down_for_actions) with rows `full_rows` the env's
+    full view's: what a teacher that saw that view acts on."""
+    ref, vel, mask = env.full_action_inputs(velocity=True)
+    down = env.down_for_actions(ref, mask)
+    return (np.where(full_rows[:, None], ref, inputs[0]), np.where(full_rows[:, None], vel, inputs[1]),
+            np.where(full_rows, down, inputs[2]))
 
 
 def translate(actions: np.ndarray, teacher_map: ActionMap, student_map: ActionMap, ref_next: np.ndarray,
               dof_vel: np.ndarray, seen: np.ndarray, mask: np.ndarray, down: np.ndarray | None,
-              clip: bool = True) -> np.ndarray:
+              clip: bool = True, teacher_inputs: tuple[np.ndarray, np.ndarray, np.ndarray | None] | None = None
+              ) -> np.ndarray:
     """A teacher's actions under `teacher_map`, the directive seen through masks `seen`, as its env
     would take them -> the student's actions under `student_map` and its own masks `mask` with the
-    same PD targets (beyond +-1 where out of reach unless `clip`); `down` where a mapping reads it."""
-    targets = teacher_map.targets(np.clip(actions, -1.0, 1.0), ref_next, seen, dof_vel, down)
+    same PD targets (beyond +-1 where out of reach unless `clip`); `down` where a mapping reads it.
+    `teacher_inputs`: the (ref_next, dof_vel, down) the teacher's mapping reads where they are not
+    the student's (a teacher that saw the full view: directive rows the student's mask hides)."""
+    t_ref, t_vel, t_down = (ref_next, dof_vel, down) if teacher_inputs is None else teacher_inputs
+    targets = teacher_map.targets(np.clip(actions, -1.0, 1.0), t_ref, seen, t_vel, t_down)
     return student_map.actions_for(targets, ref_next, mask, dof_vel, clip=clip, down=down)
 
 
@@ -407,6 +439,21 @@ def teacher_view(obs: torch.Tensor, route: np.ndarray, env: MHCEnv, rise_height:
     seen = obs.numpy().copy()
     seen[down] = narrowed(seen[down], masks[down])
     return torch.from_numpy(seen), raised, masks
+
+
+def full_view(obs: torch.Tensor, masks: np.ndarray | None, route: np.ndarray, teachers: Teachers, env: MHCEnv
+              ) -> tuple[torch.Tensor, np.ndarray | None, np.ndarray]:
+    """teacher_view's (observations, masks) with the rows the clip teachers label, where the env
+    has their full view (MHCEnv.has_full), seen through it (distill.full_view), and those rows."""
+    rows = (route >= teachers.first_clip_route) & (route < teachers.first_frame_route) & env.has_full
+    if not rows.any():
+        return obs, masks, rows
+    whole = env.observe_full()
+    seen = obs.numpy().copy()
+    seen[rows] = whole[rows]
+    masks = env.mask.copy() if masks is None else masks.copy()
+    masks[rows] = env.full_mask[rows]
+    return torch.from_numpy(seen), masks, rows
 
 
 def distill_update(model: ActorCritic, opt: torch.optim.Optimizer, buffer: LabelBuffer, cfg: DistillConfig,

@@ -22,7 +22,7 @@ from mhc_core.motion.library import load_library
 from mhc_core.sim.env import MHCEnv
 from mhc_core.training.checkpoint import CheckpointError, atomic_save, load_policy, save_policy
 from mhc_core.training.config import TrainConfig
-from mhc_core.training.distill import LabelBuffer, Teachers, distill_update, teacher_view
+from mhc_core.training.distill import LabelBuffer, Teachers, distill_update, full_view, teacher_view
 from mhc_core.training.networks import ActorCritic
 from mhc_core.training.ppo import ppo_update
 from mhc_core.training.storage import RolloutStorage
@@ -31,7 +31,7 @@ from mhc_core.training.style import StyleReward
 CSV_FIELDS = ("iteration", "samples", "wall_s", "samples_per_s", "reward", "track", "style", "episode_length",
               "fall_rate", "drift_rate", "getup_rate", "approx_kl", "clip_frac", "lr", "value_loss", "eval_success", "eval_mpjpe_mm",
               "blowups", "distill_loss", "distill_loss_down", "down_frac", "own_teacher_frac", "raised_frac",
-              "distill_loss_raised", "distill_loss_weighted")
+              "distill_loss_raised", "distill_loss_weighted", "full_view_frac")
 
 
 class EpisodeTally:
@@ -62,7 +62,7 @@ class Trainer:
         self.run_dir.mkdir(parents=True, exist_ok=True)
         torch.set_num_threads(cfg.run.torch_threads)
         torch.manual_seed(cfg.run.seed)
-        self.env = MHCEnv(dataclasses.replace(cfg.env, seed=cfg.run.seed))
+        self.env = MHCEnv(dataclasses.replace(cfg.env, seed=cfg.run.seed), full_view=cfg.distill.full_view)
         self.model = ActorCritic(cfg.env.obs_size, self.env.model.nu, cfg.network)
         self.opt = self._optimizer()
         self.generator = torch.Generator().manual_seed(cfg.run.seed)
@@ -274,19 +274,24 @@ class DistillTrainer(Trainer):
         self.buffer.load_state_dict(ck["labels"])
 
     def collect(self) -> dict:
-        env, tally, track, reward, down_steps, own_steps, raised = self.env, EpisodeTally(), [], [], 0, 0, 0
+        env, tally, track, reward, down_steps, own_steps, raised, full_steps = self.env, EpisodeTally(), [], [], 0, 0, 0, 0
         obs = torch.from_numpy(self.obs)
         for _ in range(self.cfg.ppo.steps_per_env):
             down = env.down  # on the ground, or a fallen start not up yet: the get-up teacher's
             clips = env.clip_segments(np.arange(env.n))[0] if self.teachers.needs_clips else None
             frames = env.clip_frames(np.arange(env.n)) if self.teachers.needs_frames else None
-            route = self.teachers.route(down, env.labels, clips, frames, env.fallen_start & ~env.got_up)
+            viewable = env.has_full if self.cfg.distill.full_view else None
+            route = self.teachers.route(down, env.labels, clips, frames, env.fallen_start & ~env.got_up, viewable)
             down_steps += int(down.sum())
             own_steps += int((route >= 2).sum())
             seen, rows, masks = teacher_view(obs, route, env, self.cfg.distill.rise_height, self.cfg.distill.down_view)
+            whole = None
+            if self.cfg.distill.full_view:
+                seen, masks, whole = full_view(seen, masks, route, self.teachers, env)
+                full_steps += int(whole.sum())
             raised += int(rows.sum())
             weight = self.teachers.weights(route, clips)
-            self.buffer.add(obs, self.teachers.label(seen, route, env, masks, frames), torch.from_numpy(down),
+            self.buffer.add(obs, self.teachers.label(seen, route, env, masks, frames, whole), torch.from_numpy(down),
                             torch.from_numpy(rows), None if weight is None else torch.from_numpy(weight))
             action, _ = self.model.act(obs)
             out = env.step(action.numpy())
@@ -300,7 +305,9 @@ class DistillTrainer(Trainer):
                 # labelled by a label or clip teacher (an episode's own), not the walking or get-up one
                 "own_teacher_frac": own_steps / (self.cfg.ppo.steps_per_env * env.n),
                 # labelled for a directive raised to distill.rise_height
-                "raised_frac": raised / (self.cfg.ppo.steps_per_env * env.n), **tally.row()}
+                "raised_frac": raised / (self.cfg.ppo.steps_per_env * env.n),
+                # labelled by a clip teacher through the full view, under a mask other than "full" or not
+                "full_view_frac": full_steps / (self.cfg.ppo.steps_per_env * env.n), **tally.row()}
 
     def update(self) -> dict:
         return distill_update(self.model, self.opt, self.buffer, self.cfg.distill, self.generator)
