@@ -219,7 +219,7 @@ class DirectiveBank:
                 self._fill(slot, int(seed))
 
     def draw(self, rng: np.random.Generator, episode_cfg: EpisodeConfig, out: np.ndarray | None = None,
-             lazy: bool = False) -> EpisodeStart:
+             lazy: bool = False, entry_weights: np.ndarray | None = None) -> EpisodeStart:
         """An entry at a fresh random yaw (about its own first root position) with a fresh mask,
         its values written into `out` (L, D) when given (a reset writes the env's buffer directly).
         With `lazy`, an entry taken as it is leaves its values unwritten (values None; the start's
@@ -227,8 +227,10 @@ class DirectiveBank:
 
         What place(d, yaw, d's start).with_mask(mask) gives, without building Directive objects:
         a reset needs only the masked values and the first frame's pose (the bank's entries were
-        validated when made), and transforming all frames' qpos cost ~1 ms per reset."""
-        slot = entry = int(rng.integers(len(self.items)))
+        validated when made), and transforming all frames' qpos cost ~1 ms per reset.
+        `entry_weights` (size,: probabilities) draws the entry by them, else uniformly."""
+        slot = entry = (int(rng.integers(len(self.items))) if entry_weights is None
+                        else int(rng.choice(len(self.items), p=entry_weights)))
         d = self.items[slot]
         yaw = rng.uniform(-np.pi, np.pi) if episode_cfg.random_yaw else 0.0
         source = d.values

@@ -28,6 +28,9 @@ from mhc_core.sim.rewards import (RewardConfig, directive_lies_down, directive_p
                                   tracking_reward, upright)
 
 STANDING = joystick(0.0, 0.0, seconds=10.0)  # fallen_stand_prob's directive, placed at each start
+# env.clip_priority's running failure share: each episode's end moves its clip's by this much of the
+# way (an average over its last ~20 episodes: a few minutes of training on 87 clips)
+CLIP_FAILURE_RATE = 0.05
 FALLEN_STAND_LABEL = "joystick:stand"
 _DRIFT_FIELDS = np.array([LAYOUT.slices[f].start for f in ("root_xy", "root_linvel", "global_pos")])
 
@@ -78,12 +81,20 @@ class EnvConfig:
     clips: tuple[str, ...] | None = None  # subset of the library; None = all 87
     # Multiplies ASE's sampling weight of the named clips (a curriculum's emphasis), e.g. {RunForward: 3}
     clip_weight_scale: dict[str, float] | None = None
+    # Prioritised clip sampling (PHC's hard-motion mining): 0 draws the bank's entries uniformly
+    # (the clips at their sampling weights); p in (0, 1] draws entry e with probability in
+    # proportion to (1 - p) + p * f(c) / mean f, f(c) the running share of the episodes on e's clip c
+    # that ended in a fall or drift (CLIP_FAILURE_RATE's average, 1 until one ends), the mean over
+    # the entries: the clips a policy fails are drawn more, in proportion to how often.
+    clip_priority: float = 0.0
     nthread: int = 2
     seed: int = 0
 
     def __post_init__(self):
         if self.start_clearance is not None and not self.start_clearance >= 0:
             raise ValueError(f"env.start_clearance must be >= 0 m (or null), got {self.start_clearance}")
+        if not 0.0 <= self.clip_priority <= 1.0:
+            raise ValueError(f"env.clip_priority must be in [0, 1], got {self.clip_priority}")
 
     def driven(self, **changes) -> "EnvConfig":
         """This configuration as evaluation and the executor run it: the caller sets every
@@ -164,6 +175,7 @@ class MHCEnv:
         self.segments: list[tuple[tuple[str, int, int], ...]] = [()] * self.n
         self.episode_return = np.zeros(self.n)
         self.blowups = 0
+        self.clip_failure: dict[str, float] = {}  # env.clip_priority's f, by segment label (1 where absent)
         self._window = np.asarray(cfg.window)
         self._reward_k = term_scales(cfg.rewards)
         self.state: BodyState | None = None
@@ -197,6 +209,8 @@ class MHCEnv:
                   blowups=self.blowups, rng=self.rng.bit_generator.state, bank_seeds=list(self.bank.seeds))
         if self.full_view:
             st.update(full_values=self.full_values.copy(), full_mask=self.full_mask.copy(), has_full=self.has_full.copy())
+        if self.cfg.clip_priority > 0:
+            st["clip_failure"] = dict(self.clip_failure)
         return st
 
     def set_state(self, st: dict) -> None:
@@ -213,6 +227,7 @@ class MHCEnv:
         self.physics.state[...] = st["physics"]
         self.physics._sensors[...] = st["sensors"]
         self.labels, self.blowups = list(st["labels"]), int(st["blowups"])
+        self.clip_failure = dict(st.get("clip_failure", {}))  # a state saved without priorities: none learnt yet
         # a state saved before segments were kept has none, one before their clip frames were kept
         # has pairs: their frames are unknown
         self.segments = [tuple((*seg, -1)[:3] for seg in segs) for segs in st.get("segments", [()] * self.n)]
@@ -257,8 +272,10 @@ class MHCEnv:
         qpos = np.zeros((len(ids), self.model.nq))
         qvel = np.zeros((len(ids), self.model.nv))
         self.bank.refresh(int(self.rng.binomial(len(ids), self.cfg.bank_refresh)), self._release_slot)
+        weights = self.entry_weights() if self.cfg.clip_priority > 0 else None
         for k, i in enumerate(ids):
-            start = self.bank.draw(self.rng, self.cfg.episode, out=self.values[i, :self.max_len], lazy=True)
+            start = self.bank.draw(self.rng, self.cfg.episode, out=self.values[i, :self.max_len], lazy=True,
+                                   entry_weights=weights)
             steps = start.length or self.max_len
             if start.values is None:
                 self._slot[i], self._placement[i], self._written[i] = start.slot, start.placement, 0
@@ -284,6 +301,21 @@ class MHCEnv:
         self._start_at(ids, qpos, qvel)
         self.episode_return[ids] = 0
         self._place_rows(self.t + self._lookahead)
+
+    def entry_weights(self) -> np.ndarray:
+        """(bank size,) the probabilities env.clip_priority draws the bank's entries by (an entry's
+        clip: its first segment's)."""
+        f = np.array([self.clip_failure.get(segs[0][0] if segs else "", 1.0) for segs in self.bank.segments])
+        p = self.cfg.clip_priority
+        w = (1.0 - p) + p * (f / f.mean() if f.mean() > 0 else 1.0)
+        return w / w.sum()
+
+    def _record_outcomes(self, clips: list[str], failed: np.ndarray) -> None:
+        """env.clip_priority's running failure shares, moved by episodes that ended on `clips`,
+        `failed` (N,) where by a fall or drift."""
+        for clip, bad in zip(clips, failed):
+            f = self.clip_failure.get(clip, 1.0)
+            self.clip_failure[clip] = f + CLIP_FAILURE_RATE * (float(bad) - f)
 
     def _stand_still(self, i: int, qpos: np.ndarray) -> None:
         """Humanoid i's directive becomes the standing joystick, facing the heading of its pelvis in
@@ -485,6 +517,8 @@ class MHCEnv:
             info["episode_got_up"] = self.got_up[ids].copy()
             info["episode_drifted"] = drifted[ids]  # ended by the drift rule (possibly the fall rule too)
             info["episode_clip"], info["episode_since_jump"] = self.clip_segments(ids)
+            if self.cfg.clip_priority > 0:
+                self._record_outcomes(info["episode_clip"], terminated[ids])
             self._reset_ids(ids)
             # Only the reset rows changed: read and observe those alone.
             fresh = self.physics.read(ids)
