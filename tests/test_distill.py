@@ -15,7 +15,8 @@ from mhc_core.training.checkpoint import CheckpointError, load_policy, save_poli
 from mhc_core.training.config import TrainConfig
 from mhc_core.directives.layout import LAYOUT
 from mhc_core.sim.observations import PROPRIO_SIZE, directive_root_heights
-from mhc_core.training.distill import DistillConfig, LabelBuffer, Teachers, distill_update, full_view, teacher_view
+from mhc_core.training.distill import (DistillConfig, LabelBuffer, Teachers, distill_update, full_teacher_view,
+                                      teacher_view)
 from mhc_core.training.networks import ActorCritic
 from mhc_core.training.runner import DistillTrainer, trainer_for
 
@@ -526,7 +527,7 @@ def test_full_view_routes_a_masked_clip_episode_to_its_clip_teacher_seen_whole(t
         assert teachers.route(down, env.labels, clips).tolist() == [0] * 6  # not "full": the walking teacher's
         route = teachers.route(down, env.labels, clips, viewable=env.has_full)
         assert route.tolist() == [2, 2, 2, 2, 2, 0]  # down: still the walking teacher's
-        seen, masks, rows = full_view(obs, None, route, teachers, env)
+        seen, masks, rows = full_teacher_view(obs, None, route, teachers, env)
         assert rows.tolist() == [True] * 5 + [False]
         assert torch.equal(seen[:5], whole[:5]) and torch.equal(seen[5], obs[5])
         np.testing.assert_array_equal(masks[:5], twin.mask[:5])

@@ -48,14 +48,29 @@ def test_episode_ends_move_their_clips_failure_share_and_resume_with_the_env():
     try:
         env.reset()
         for _ in range(25):  # 10-step episodes of a PD-held clip: they end by running out, not falling
-            out = env.step(np.zeros((CFG.n_envs, env.model.nu), np.float32))
-        ended = set(env.clip_failure)
-        assert ended and all(0.0 < f < 1.0 for f in env.clip_failure.values())
+            env.step(np.zeros((CFG.n_envs, env.model.nu), np.float32))
+        held = dict(env.clip_failure)
+        assert held and all(0.0 < f < 1.0 for f in held.values())
+        long = MHCEnv(dataclasses.replace(CFG, episode=dataclasses.replace(CFG.episode, length=90)))
+        long.reset()
+        long.clip_failure = dict.fromkeys(held, 0.5)
+        rng, falls = np.random.default_rng(0), 0
+        for _ in range(60):  # flailing: they fall before their directives end
+            falls += int(long.step(rng.uniform(-1, 1, (CFG.n_envs, long.model.nu)).astype(np.float32)).terminated.sum())
+        assert falls >= CFG.n_envs and all(f > 0.5 for f in long.clip_failure.values())
+        long.close()
         before = dict(env.clip_failure)
-        clip = next(iter(ended))
-        env._record_outcomes([clip, clip], np.array([True, False]))
+        clip = env.segments[0][0][0]
+        env._record_outcomes(np.array([0, 0]), np.array([True, False]))
         f = before[clip] + CLIP_FAILURE_RATE * (1.0 - before[clip])
         assert env.clip_failure[clip] == pytest.approx(f + CLIP_FAILURE_RATE * (0.0 - f))
+        # neither a joystick episode nor a fallen start counts for its entry's clip
+        counted = dict(env.clip_failure)
+        env.labels[1] = "joystick:root"
+        env.fallen_start[2] = True
+        env._record_outcomes(np.array([1, 2]), np.array([True, True]))
+        assert env.clip_failure == counted
+        env.labels[1], env.fallen_start[2] = "full", False
         again = MHCEnv(CFG)
         again.set_state(env.get_state())
         assert again.clip_failure == env.clip_failure
@@ -69,3 +84,15 @@ def test_episode_ends_move_their_clips_failure_share_and_resume_with_the_env():
         env.close()
     with pytest.raises(ValueError, match=r"clip_priority must be in \[0, 1\], got 1.5"):
         EnvConfig(clip_priority=1.5)
+
+
+def test_a_clip_no_episode_has_ended_on_counts_as_the_mean_of_those_known():
+    env = MHCEnv(CFG)
+    try:
+        first = env.bank.segments[0][0][0]
+        env.clip_failure = {first: 0.4}
+        f = np.array([0.4] * CFG.bank_size)  # the other clip's entries count as the known mean, 0.4
+        np.testing.assert_allclose(env.entry_weights(), 1 / CFG.bank_size)
+        assert f.mean() == pytest.approx(0.4)
+    finally:
+        env.close()

@@ -12,7 +12,9 @@ from mhc_core.directives.episodes import EpisodeConfig
 
 # Absolute actions read no directive, and neither termination runs: the same actions move twins
 # whose masks differ alike, so one's full view can be compared with the other's own observations.
+# Every reset renews a bank entry (bank_refresh 1): entries change under humanoids still showing them.
 TWIN = EnvConfig(n_envs=6, nthread=1, clips=("Atk_SlashRight", "Idle_Ready"), bank_size=8, fallen_init_prob=0.0,
+                 bank_refresh=1.0,
                  terminate_on_fall=False, terminate_on_drift=False, actions=ActionConfig(mode="absolute"),
                  episode=EpisodeConfig(length=40, mask_presets=("root",), joint_mask_prob=0.0, mplus_prob=0.0))
 
@@ -27,7 +29,7 @@ def test_the_full_view_of_a_masked_episode_is_what_the_full_mask_would_show():
     masked, whole = _twins()
     try:
         masked.reset(), whole.reset()
-        rng = np.random.default_rng(0)
+        rng, crossed = np.random.default_rng(0), False
         for step in range(50):  # past the episodes' ends: auto-resets draw new ones, rows placed as reached
             assert masked.has_full.all()
             np.testing.assert_array_equal(masked.observe_full(), whole.observe())
@@ -40,7 +42,8 @@ def test_the_full_view_of_a_masked_episode_is_what_the_full_mask_would_show():
             a = rng.normal(0, 0.1, (TWIN.n_envs, masked.model.nu)).astype(np.float32)
             out_m, out_w = masked.step(a), whole.step(a)
             np.testing.assert_array_equal(out_m.truncated, out_w.truncated)
-        assert out_m.truncated.any() or step >= TWIN.episode.length  # the loop crossed resets
+            crossed |= bool(out_m.truncated.any())
+        assert crossed  # the loop crossed resets
     finally:
         masked.close(), whole.close()
 
@@ -79,9 +82,14 @@ def test_the_full_view_resumes_with_the_env_state_and_is_asked_of_an_env_that_ke
         plain.reset()
         with pytest.raises(ValueError, match="full view needs an env made with full_view=True"):
             plain.observe_full()
+        # a state saved without the full view (a run resumed with it turned on): none until each resets
         keeping = MHCEnv(TWIN, full_view=True)
-        with pytest.raises(ValueError, match="needs a state saved with the full view"):
-            keeping.set_state(plain.get_state())
+        keeping.set_state(plain.get_state())
+        assert not keeping.has_full.any()
+        np.testing.assert_array_equal(keeping.observe_full(), keeping.observe())
+        for _ in range(TWIN.episode.length + 1):
+            keeping.step(np.zeros((TWIN.n_envs, keeping.model.nu), np.float32))
+        assert keeping.has_full.all()
         keeping.close()
     finally:
         masked.close(), plain.close()

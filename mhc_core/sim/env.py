@@ -83,9 +83,12 @@ class EnvConfig:
     clip_weight_scale: dict[str, float] | None = None
     # Prioritised clip sampling (PHC's hard-motion mining): 0 draws the bank's entries uniformly
     # (the clips at their sampling weights); p in (0, 1] draws entry e with probability in
-    # proportion to (1 - p) + p * f(c) / mean f, f(c) the running share of the episodes on e's clip c
-    # that ended in a fall or drift (CLIP_FAILURE_RATE's average, 1 until one ends), the mean over
-    # the entries: the clips a policy fails are drawn more, in proportion to how often.
+    # proportion to (1 - p) + p * f(c) / mean f, f(c) the running share of the episodes begun on e's
+    # first clip c that ended in a fall or drift (CLIP_FAILURE_RATE's average; a clip none has ended
+    # on yet counts as the mean of those known, or 1), the mean over the entries: the clips a policy
+    # fails are drawn more, in proportion to how often. Joystick episodes and fallen starts, whose
+    # ends say little of their clip, are not counted. Below 1 a share of draws stays uniform, so a
+    # clip whose failures vanished is still drawn and a relapse seen.
     clip_priority: float = 0.0
     nthread: int = 2
     seed: int = 0
@@ -218,12 +221,11 @@ class MHCEnv:
             if k in st:
                 getattr(self, k)[...] = st[k]
         self._slot[:] = -1  # the saved values are whole
-        if self.full_view:
-            if "full_values" not in st:
-                raise ValueError("MHCEnv.set_state: a full_view env needs a state saved with the full view "
-                                 "(get_state of an env made with full_view=True)")
+        if self.full_view and "full_values" in st:
             self.full_values[...], self.full_mask[...], self.has_full[...] = (st["full_values"], st["full_mask"],
                                                                                st["has_full"])
+        elif self.full_view:  # saved without it (a run resumed with distill.full_view on): from each next reset
+            self.has_full[:] = False
         self.physics.state[...] = st["physics"]
         self.physics._sensors[...] = st["sensors"]
         self.labels, self.blowups = list(st["labels"]), int(st["blowups"])
@@ -305,16 +307,24 @@ class MHCEnv:
     def entry_weights(self) -> np.ndarray:
         """(bank size,) the probabilities env.clip_priority draws the bank's entries by (an entry's
         clip: its first segment's)."""
-        f = np.array([self.clip_failure.get(segs[0][0] if segs else "", 1.0) for segs in self.bank.segments])
+        known = self.clip_failure.values()
+        unseen = sum(known) / len(known) if known else 1.0
+        f = np.array([self.clip_failure.get(segs[0][0] if segs else "", unseen) for segs in self.bank.segments])
         p = self.cfg.clip_priority
         w = (1.0 - p) + p * (f / f.mean() if f.mean() > 0 else 1.0)
         return w / w.sum()
 
-    def _record_outcomes(self, clips: list[str], failed: np.ndarray) -> None:
-        """env.clip_priority's running failure shares, moved by episodes that ended on `clips`,
-        `failed` (N,) where by a fall or drift."""
-        for clip, bad in zip(clips, failed):
-            f = self.clip_failure.get(clip, 1.0)
+    def _record_outcomes(self, ids: np.ndarray, failed: np.ndarray) -> None:
+        """env.clip_priority's running failure shares, moved by the episodes of humanoids `ids`
+        ending now (before their reset), `failed` (len(ids),) where by a fall or drift: each counts
+        for the clip it began on (its entry's, as entry_weights weighs it), but not a joystick
+        episode or a fallen start."""
+        for i, bad in zip(ids, failed):
+            if self.labels[i].startswith("joystick:") or self.fallen_start[i] or not self.segments[i]:
+                continue
+            clip = self.segments[i][0][0]
+            known = self.clip_failure.values()
+            f = self.clip_failure.get(clip, sum(known) / len(known) if known else 1.0)
             self.clip_failure[clip] = f + CLIP_FAILURE_RATE * (float(bad) - f)
 
     def _stand_still(self, i: int, qpos: np.ndarray) -> None:
@@ -518,7 +528,7 @@ class MHCEnv:
             info["episode_drifted"] = drifted[ids]  # ended by the drift rule (possibly the fall rule too)
             info["episode_clip"], info["episode_since_jump"] = self.clip_segments(ids)
             if self.cfg.clip_priority > 0:
-                self._record_outcomes(info["episode_clip"], terminated[ids])
+                self._record_outcomes(ids, (terminated & ~blown)[ids])
             self._reset_ids(ids)
             # Only the reset rows changed: read and observe those alone.
             fresh = self.physics.read(ids)

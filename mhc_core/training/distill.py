@@ -324,7 +324,7 @@ class Teachers:
         action mapping: `env` (the student's, at the state `obs` observes) is needed where a
         teacher's mapping differs, or where `masks` (N, D: the mask each row's teacher saw the
         directive through, teacher_view's; None: the student's) differs from the student's.
-        `full_rows` (N,): the rows whose teacher saw the env's full view (teacher_view's), whose
+        `full_rows` (N,): the rows whose teacher saw the env's full view (full_teacher_view's), whose
         mapping reads that view's directive rows."""
         out = torch.empty(len(obs), self.walk.n_actions)
         inputs = None  # what the mappings read at this state, once for every route translated
@@ -441,8 +441,8 @@ def teacher_view(obs: torch.Tensor, route: np.ndarray, env: MHCEnv, rise_height:
     return torch.from_numpy(seen), raised, masks
 
 
-def full_view(obs: torch.Tensor, masks: np.ndarray | None, route: np.ndarray, teachers: Teachers, env: MHCEnv
-              ) -> tuple[torch.Tensor, np.ndarray | None, np.ndarray]:
+def full_teacher_view(obs: torch.Tensor, masks: np.ndarray | None, route: np.ndarray, teachers: Teachers,
+                      env: MHCEnv) -> tuple[torch.Tensor, np.ndarray | None, np.ndarray]:
     """teacher_view's (observations, masks) with the rows the clip teachers label, where the env
     has their full view (MHCEnv.has_full), seen through it (distill.full_view), and those rows."""
     rows = (route >= teachers.first_clip_route) & (route < teachers.first_frame_route) & env.has_full

@@ -22,7 +22,7 @@ from mhc_core.motion.library import load_library
 from mhc_core.sim.env import MHCEnv
 from mhc_core.training.checkpoint import CheckpointError, atomic_save, load_policy, save_policy
 from mhc_core.training.config import TrainConfig
-from mhc_core.training.distill import LabelBuffer, Teachers, distill_update, full_view, teacher_view
+from mhc_core.training.distill import LabelBuffer, Teachers, distill_update, full_teacher_view, teacher_view
 from mhc_core.training.networks import ActorCritic
 from mhc_core.training.ppo import ppo_update
 from mhc_core.training.storage import RolloutStorage
@@ -287,7 +287,7 @@ class DistillTrainer(Trainer):
             seen, rows, masks = teacher_view(obs, route, env, self.cfg.distill.rise_height, self.cfg.distill.down_view)
             whole = None
             if self.cfg.distill.full_view:
-                seen, masks, whole = full_view(seen, masks, route, self.teachers, env)
+                seen, masks, whole = full_teacher_view(seen, masks, route, self.teachers, env)
                 full_steps += int(whole.sum())
             raised += int(rows.sum())
             weight = self.teachers.weights(route, clips)
@@ -306,7 +306,7 @@ class DistillTrainer(Trainer):
                 "own_teacher_frac": own_steps / (self.cfg.ppo.steps_per_env * env.n),
                 # labelled for a directive raised to distill.rise_height
                 "raised_frac": raised / (self.cfg.ppo.steps_per_env * env.n),
-                # labelled by a clip teacher through the full view, under a mask other than "full" or not
+                # labelled by a clip teacher that saw the row's directive through the env's full view
                 "full_view_frac": full_steps / (self.cfg.ppo.steps_per_env * env.n), **tally.row()}
 
     def update(self) -> dict:
