@@ -34,3 +34,20 @@ def test_the_raster_reads_passes_in_iteration_order_and_measures_how_often_a_pas
         block_passes(passed, 0)
     with pytest.raises(ValueError, match="no snapshots"):
         pass_table({"snapshots": "runs/x", "rows": []})
+
+
+def test_the_suite_bench_takes_files_as_given_and_directories_as_their_snapshots(tmp_path):
+    import pytest
+
+    from bench.suite_snapshots import checkpoints
+
+    run = tmp_path / "snapshots"
+    run.mkdir()
+    for k in (25, 50, 75, 100):
+        (run / f"policy_{k:06d}.pt").write_bytes(b"")
+    single = tmp_path / "best.pt"
+    single.write_bytes(b"")
+    picked = checkpoints([str(single), str(run)], every=50, first=50)
+    assert [p.name for p in picked] == ["best.pt", "policy_000050.pt", "policy_000100.pt"]
+    with pytest.raises(SystemExit, match="no such checkpoint"):
+        checkpoints([str(tmp_path / "missing.pt")])

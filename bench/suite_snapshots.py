@@ -1,0 +1,69 @@
+"""Table 1's suites over a training run's snapshots (or any checkpoints): one JSON line each, with
+the snapshot's iteration, samples and wall seconds, so that two runs' learning curves can be read
+in the paper's own numbers rather than the training loop's quick evaluation (a few clips).
+
+usage: python bench/suite_snapshots.py CK_OR_DIR [CK_OR_DIR ...] [--suites imitation,combine]
+           [--every K] [--first I] [--last J] [--out FILE.jsonl]
+A directory stands for its policy_NNNNNN.pt snapshots from iteration I to J, K iterations apart
+(bench/clip_check_snapshots.py's choice).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import pathlib
+import sys
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1]))
+
+from tqdm import tqdm  # noqa: E402
+
+from bench.clip_check_snapshots import snapshot_iterations  # noqa: E402
+from mhc_core.evaluation.harness import load_controller, run_suite  # noqa: E402
+from mhc_core.training.checkpoint import load_policy  # noqa: E402
+
+
+def checkpoints(paths: list[str], every: int = 25, first: int = 0, last: int | None = None) -> list[pathlib.Path]:
+    """The checkpoints `paths` name, in order: files as given, directories as their snapshots."""
+    out = []
+    for p in map(pathlib.Path, paths):
+        if p.is_dir():
+            out += [f for _, f in snapshot_iterations(p, every, first, last)]
+        elif p.is_file():
+            out.append(p)
+        else:
+            raise SystemExit(f"{p}: no such checkpoint or snapshot directory")
+    return out
+
+
+def measure(path: pathlib.Path, suites: list[str]) -> dict:
+    meta = load_policy(path)[2]
+    row = {"checkpoint": str(path), **{k: meta.get(k) for k in ("iteration", "samples", "wall_s")}}
+    controller = load_controller(path)
+    for suite in suites:
+        r = run_suite(suite, controller, progress=False, out_dir=None)
+        row[f"{suite}_mpjpe_mm"], row[f"{suite}_success"] = round(r["mpjpe_mm"], 1), round(r["success"], 3)
+        row[f"{suite}_fallen_fraction"] = round(r["fallen_fraction"], 3)
+    return row
+
+
+def main(argv: list[str] | None = None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("paths", nargs="+")
+    ap.add_argument("--suites", default="imitation")
+    ap.add_argument("--every", type=int, default=25, help="iterations between the snapshots of a directory")
+    ap.add_argument("--first", type=int, default=0)
+    ap.add_argument("--last", type=int, default=None)
+    ap.add_argument("--out", type=pathlib.Path)
+    a = ap.parse_args(argv)
+    suites = [s for s in a.suites.split(",") if s]
+    for path in tqdm(checkpoints(a.paths, a.every, a.first, a.last), desc="checkpoints", unit="ck"):
+        line = json.dumps(measure(path, suites))
+        print(line, flush=True)
+        if a.out:
+            with open(a.out, "a") as f:
+                f.write(line + "\n")
+
+
+if __name__ == "__main__":
+    main()
