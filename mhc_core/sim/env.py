@@ -178,7 +178,8 @@ class MHCEnv:
         self.segments: list[tuple[tuple[str, int, int], ...]] = [()] * self.n
         self.episode_return = np.zeros(self.n)
         self.blowups = 0
-        self.clip_failure: dict[str, float] = {}  # env.clip_priority's f, by segment label (1 where absent)
+        # env.clip_priority's f, by segment label (_unseen_failure where absent)
+        self.clip_failure: dict[str, float] = {}
         self._window = np.asarray(cfg.window)
         self._reward_k = term_scales(cfg.rewards)
         self.state: BodyState | None = None
@@ -307,8 +308,7 @@ class MHCEnv:
     def entry_weights(self) -> np.ndarray:
         """(bank size,) the probabilities env.clip_priority draws the bank's entries by (an entry's
         clip: its first segment's)."""
-        known = self.clip_failure.values()
-        unseen = sum(known) / len(known) if known else 1.0
+        unseen = self._unseen_failure()
         f = np.array([self.clip_failure.get(segs[0][0] if segs else "", unseen) for segs in self.bank.segments])
         p = self.cfg.clip_priority
         w = (1.0 - p) + p * (f / f.mean() if f.mean() > 0 else 1.0)
@@ -323,9 +323,13 @@ class MHCEnv:
             if self.labels[i].startswith("joystick:") or self.fallen_start[i] or not self.segments[i]:
                 continue
             clip = self.segments[i][0][0]
-            known = self.clip_failure.values()
-            f = self.clip_failure.get(clip, sum(known) / len(known) if known else 1.0)
+            f = self.clip_failure.get(clip, self._unseen_failure())
             self.clip_failure[clip] = f + CLIP_FAILURE_RATE * (float(bad) - f)
+
+    def _unseen_failure(self) -> float:
+        """The failure share of a clip no counted episode has ended on yet: the mean of those known, or 1."""
+        known = self.clip_failure.values()
+        return sum(known) / len(known) if known else 1.0
 
     def _stand_still(self, i: int, qpos: np.ndarray) -> None:
         """Humanoid i's directive becomes the standing joystick, facing the heading of its pelvis in
@@ -395,12 +399,13 @@ class MHCEnv:
     def observe_full(self) -> np.ndarray:
         """(N, obs_size): what each humanoid would observe were its directive unmasked (its clip's
         own mask: full_mask), where has_full; elsewhere its own observation. Needs full_view."""
-        values, mask = self._full_view()
+        values, mask = self._unmasked_rows()
         own = self.observe()
         full = self._observe(self.state, np.arange(self.n), values, mask)
         return np.where(self.has_full[:, None], full, own)
 
-    def _full_view(self) -> tuple[np.ndarray, np.ndarray]:
+    def _unmasked_rows(self) -> tuple[np.ndarray, np.ndarray]:
+        """The full view's directive rows and each humanoid's mask over them (its own where it has no full view)."""
         if not self.full_view:
             raise ValueError("MHCEnv: the full view needs an env made with full_view=True")
         return self.full_values, np.where(self.has_full[:, None], self.full_mask, self.mask)
@@ -435,7 +440,7 @@ class MHCEnv:
     def full_action_inputs(self, velocity: bool) -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
         """action_inputs of the full view (observe_full's), and its masks: (ref_next, dof_vel,
         mask), each humanoid's own where it has no full view."""
-        values, mask = self._full_view()
+        values, mask = self._unmasked_rows()
         ref_next, dof_vel = self.action_inputs(velocity, values)
         own_ref, own_vel = self.action_inputs(velocity)
         ref_next = np.where(self.has_full[:, None], ref_next, own_ref)
