@@ -613,6 +613,38 @@ def test_a_teacher_of_another_action_mapping_labels_the_students_action_for_its_
         env.close()
 
 
+def test_translate_reads_the_teachers_down_from_what_the_teacher_saw():
+    """Under absolute_when_down, a teacher that saw the full view reads `down` from it
+    (teacher_inputs) and the student from its own rows: a humanoid the teacher's view finds up (its
+    residual mapping around the directive) but the student's finds down (absolute) is labelled the
+    student's absolute action for the teacher's residual PD targets, not the teacher's action as if
+    it had read the absolute mapping too."""
+    from mhc_core.sim.actions import ActionMap
+    from mhc_core.sim.env import MHCEnv
+    from mhc_core.training.distill import translate
+
+    cfg = dataclasses.replace(SMOKE.env, n_envs=3, nthread=1, clips=("Idle_Ready",),
+                              actions=dataclasses.replace(SMOKE.env.actions, absolute_when_down=True))
+    env = MHCEnv(cfg)
+    try:
+        env.reset()
+        ref, vel = env.action_inputs(velocity=True)
+        mapping = env.action_map
+        actions = np.random.default_rng(0).uniform(-0.5, 0.5, (env.n, env.model.nu)).astype(np.float32)
+        student_down, teacher_down = np.ones(env.n, bool), np.zeros(env.n, bool)
+        labels = translate(actions, mapping, mapping, ref, vel, env.mask, env.mask, student_down, clip=False,
+                           teacher_inputs=(ref, vel, teacher_down))
+        want = mapping.targets(actions, ref, env.mask, vel, teacher_down)
+        np.testing.assert_allclose(mapping.targets(labels, ref, env.mask, vel, student_down), want, atol=1e-4)
+        # read with the student's down on the teacher's side too, the label is the action itself
+        same = translate(actions, mapping, mapping, ref, vel, env.mask, env.mask, student_down, clip=False)
+        np.testing.assert_allclose(same, actions, atol=1e-5)
+        assert np.abs(labels - actions).max() > 0.1
+        assert ActionMap(env.model, cfg.actions).residual_dofs(ref, env.mask, teacher_down).any()
+    finally:
+        env.close()
+
+
 def test_a_distilling_config_with_the_style_reward_is_refused_at_load(tmp_path):
     path = tmp_path / "both.yaml"
     path.write_text("style: {enabled: true}\ndistill: {walk_teacher: teacher.pt}\n")
