@@ -1,7 +1,9 @@
-"""Learning curves from training CSVs (results/training/*.csv) as one PNG."""
+"""Learning curves as one PNG: from training CSVs (results/training/*.csv), or from Table 1's suites
+measured over a run's snapshots (bench/suite_snapshots.py's JSON lines)."""
 from __future__ import annotations
 
 import csv
+import re
 from pathlib import Path
 
 import matplotlib
@@ -49,7 +51,7 @@ def plot_curves(paths: list[Path], out: Path, x: str = "wall_s", chain: bool = F
     panels = panels_with_data(curves)
     if not panels:
         raise ValueError(f"{', '.join(map(str, paths))}: no row has a value in any of {[k for k, _ in PANELS]}")
-    fig, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 3.4), squeeze=False)
+    fig, axes = _figure(len(panels))
     for i, (p, c, x0) in enumerate(zip(paths, curves, offsets)):
         for ax, (key, title) in zip(axes[0], panels):
             pts = [(x0 + a, b) for a, b in zip(c[x], c[key]) if b == b]
@@ -57,9 +59,49 @@ def plot_curves(paths: list[Path], out: Path, x: str = "wall_s", chain: bool = F
                 ax.plot(*zip(*pts), label=Path(p).stem, lw=1.2, color=f"C{i % 10}")
             ax.set_title(title, fontsize=9)
             ax.set_xlabel("wall-clock s" if x == "wall_s" else "samples", fontsize=8)
+    return _save(fig, axes, out)
+
+
+def _figure(n_panels: int):
+    return plt.subplots(1, n_panels, figsize=(4.2 * n_panels, 3.4), squeeze=False)
+
+
+def _save(fig, axes, out: Path) -> Path:
     axes[0][0].legend(fontsize=7)
     fig.tight_layout()
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, dpi=110)
     plt.close(fig)
     return out
+
+
+SUITE_METRICS = (("mpjpe_mm", "MPJPE (mm)"), ("success", "success"), ("fallen_fraction", "share of frames fallen"))
+
+
+def run_of(checkpoint: str) -> str:
+    """The run a measured checkpoint belongs to: its run directory's name for a snapshot
+    (runs/NAME/snapshots/policy_*.pt), else the file's stem."""
+    path = Path(checkpoint)
+    return path.parent.parent.name if path.parent.name == "snapshots" else path.stem
+
+
+def plot_suite_curves(rows: list[dict], out: Path, x: str = "wall_s") -> Path:
+    """One panel a suite's metric (SUITE_METRICS), one colour a run (run_of), its points in order
+    of x: branches of a curriculum compared in the paper's numbers."""
+    suites = sorted({m.group(1) for r in rows for k in r if (m := re.fullmatch(r"(.+)_mpjpe_mm", k))})
+    if not suites:
+        raise ValueError("no row has a suite's measurements (a '<suite>_mpjpe_mm' key)")
+    runs: dict[str, list[dict]] = {}
+    for r in rows:
+        runs.setdefault(run_of(r["checkpoint"]), []).append(r)
+    panels = [(f"{s}_{k}", f"{s}: {t}") for s in suites for k, t in SUITE_METRICS]
+    fig, axes = _figure(len(panels))
+    for i, (run, points) in enumerate(runs.items()):
+        points = sorted(points, key=lambda r: r.get(x) or 0.0)
+        for ax, (key, title) in zip(axes[0], panels):
+            pts = [(r.get(x) or 0.0, r[key]) for r in points if r.get(key) is not None]
+            if pts:
+                ax.plot(*zip(*pts), marker="o", ms=3, lw=1.2, label=run, color=f"C{i % 10}")
+            ax.set_title(title, fontsize=9)
+            ax.set_xlabel("wall-clock s" if x == "wall_s" else x, fontsize=8)
+    return _save(fig, axes, out)
