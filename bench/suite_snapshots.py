@@ -49,6 +49,22 @@ def measure(path: pathlib.Path, suites: list[str]) -> dict:
     return row
 
 
+def read_lines(path: pathlib.Path) -> list[dict]:
+    """The rows of a JSON-lines file this script wrote (a clear error naming the file and line)."""
+    rows = []
+    for n, line in enumerate(path.read_text().splitlines(), 1):
+        if not line.strip():
+            continue
+        try:
+            row = json.loads(line)
+        except json.JSONDecodeError as exc:
+            raise SystemExit(f"{path}:{n}: not a JSON line ({exc.msg})")
+        if not isinstance(row, dict) or "checkpoint" not in row:
+            raise SystemExit(f"{path}:{n}: not a row of this script's (an object with a 'checkpoint' field)")
+        rows.append(row)
+    return rows
+
+
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("paths", nargs="*")
@@ -62,7 +78,7 @@ def main(argv: list[str] | None = None) -> None:
     a = ap.parse_args(argv)
     if not a.paths and not (a.lines and a.plot):
         ap.error("give checkpoints to measure, or --lines to plot with --plot")
-    rows = [json.loads(line) for f in a.lines for line in f.read_text().splitlines() if line.strip()]
+    rows = [row for f in a.lines for row in read_lines(f)]
     suites = [s for s in a.suites.split(",") if s]
     for path in tqdm(checkpoints(a.paths, a.every, a.first, a.last), desc="checkpoints", unit="ck"):
         rows.append(measure(path, suites))
