@@ -619,7 +619,6 @@ def test_translate_reads_the_teachers_down_from_what_the_teacher_saw():
     residual mapping around the directive) but the student's finds down (absolute) is labelled the
     student's absolute action for the teacher's residual PD targets, not the teacher's action as if
     it had read the absolute mapping too."""
-    from mhc_core.sim.actions import ActionMap
     from mhc_core.sim.env import MHCEnv
     from mhc_core.training.distill import translate
 
@@ -640,7 +639,7 @@ def test_translate_reads_the_teachers_down_from_what_the_teacher_saw():
         same = translate(actions, mapping, mapping, ref, vel, env.mask, env.mask, student_down, clip=False)
         np.testing.assert_allclose(same, actions, atol=1e-5)
         assert np.abs(labels - actions).max() > 0.1
-        assert ActionMap(env.model, cfg.actions).residual_dofs(ref, env.mask, teacher_down).any()
+        assert mapping.residual_dofs(ref, env.mask, teacher_down).any()
     finally:
         env.close()
 
